@@ -19,7 +19,7 @@ from vcpp.options import parse_options
 from vcpp.plugins import Plugins, load_plugins
 from vcpp.progress import Progress
 from vcpp.registry import Registry
-from vcpp.stages import CoverProblem, SamplingProblem, StageContext
+from vcpp.stages import CoverProblem, SamplingProblem, StageContext, realisable
 
 KIND_REGISTRY = {"target": "targets", "patches": "patchers", "sampler": "samplers",
                  "visibility": "visibility_models", "solver": "solvers", "platform": "platforms",
@@ -125,7 +125,7 @@ def _sample_and_solve(stages, problem: SamplingProblem, ctx: StageContext, timer
         with timer("sampler"):
             new = sampler.sample(problem, ctx)
         with timer("filter"):
-            new = new.subset(np.flatnonzero(platform.filter(problem.scene, new, ctx)))
+            new = realisable(platform, problem.scene, new, ctx)  # the poses it will use
         with timer("visibility"):
             rows.append(visibility_model.compute(problem.scene, problem.patches, problem.camera, new, ctx))
         parts.append(new)

@@ -26,7 +26,7 @@ from vcpp.model.requirement import Requirement
 from vcpp.model.scene import Scene
 from vcpp.model.viewpoints import Viewpoints
 from vcpp.options import parse_options
-from vcpp.stages import HOME, CheckReport, CoverProblem, SamplingProblem, Selection, StageContext
+from vcpp.stages import HOME, CheckReport, CoverProblem, SamplingProblem, Selection, StageContext, realisable
 
 
 class ConformanceError(AssertionError):
@@ -94,7 +94,7 @@ def problem_from_mission(path: Path, registries) -> SmallProblem:
     small = SmallProblem(scene=scene, patches=patches, camera=mission.camera, requirement=mission.requirement,
                          candidates=Viewpoints.empty(), visibility=sp.csr_matrix((0, len(patches))), platform=platform)
     candidates = stages["sampler"].sample(small.sampling(), ctx)
-    candidates = candidates.subset(np.flatnonzero(platform.filter(scene, candidates, ctx)))
+    candidates = realisable(platform, scene, candidates, ctx)
     visibility = stages["visibility"].compute(scene, patches, mission.camera, candidates, ctx)
     return SmallProblem(scene=scene, patches=patches, camera=mission.camera, requirement=mission.requirement,
                         candidates=candidates, visibility=visibility, platform=platform)
@@ -245,6 +245,8 @@ def check_platform(cls: type, small: SmallProblem) -> Any:
     if keep.dtype != bool or keep.shape != (len(small.candidates),):
         _fail("R1", cls, "filter() returns one bool per candidate")
     cands = small.candidates.subset(np.flatnonzero(keep))
+    if hasattr(platform, "realise"):
+        cands = _check_realise(cls, platform, small, cands, ctx)
     if len(cands) < 2:
         _fail("R0", cls, "the conformance problem leaves fewer than 2 usable candidates: give the "
               "platform its own (conformance_mission or conformance_problem)")
@@ -264,6 +266,22 @@ def check_platform(cls: type, small: SmallProblem) -> Any:
     if route.travel_s < 0 or any(leg.duration_s < 0 for leg in route.legs):
         _fail("R5", cls, "durations are >= 0")
     return platform
+
+
+def _check_realise(cls: type, platform, small: SmallProblem, kept: Viewpoints, ctx: StageContext) -> Viewpoints:
+    """R6: ``realise`` returns the kept candidates with only a roll about the optical axis changed,
+    and realising its result again changes nothing."""
+    real = platform.realise(small.scene, small.candidates, ctx)
+    check_viewpoints(cls, real, "R6")
+    if len(real) != len(kept) or not np.allclose(real.positions_m, kept.positions_m, atol=1e-9):
+        _fail("R6.4", cls, "realise() keeps the candidates filter() keeps, in order, at their positions")
+    relative = np.einsum("nji,njk->nik", kept.rotations, real.rotations)  # R_kept^T R_real
+    if not np.allclose(relative[:, 2, 2], 1.0, atol=1e-6):
+        _fail("R6.5", cls, "realise() may only rotate a view about its optical axis")
+    again = platform.realise(small.scene, real, ctx)
+    if len(again) != len(real) or not np.allclose(again.rotations, real.rotations, atol=1e-9):
+        _fail("R6.6", cls, "realising realised viewpoints must keep them unchanged")
+    return real
 
 
 def check_exporter(cls: type, plan, out_dir: Path) -> list[Path]:

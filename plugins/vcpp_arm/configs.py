@@ -36,10 +36,12 @@ def roll_sequence_rad(step_deg: float) -> list[float]:
 
 
 def realise(pose_base: np.ndarray, ik: ArmIK, checker: CollisionChecker, limits: Limits,
-            home: np.ndarray, rule: ClusterRule, rng: np.random.Generator) -> np.ndarray:
-    """(k, nq) collision-free configurations putting the sensor at ``pose_base`` (a viewpoint in
-    the robot base frame, part at turntable angle 0), at most ``cluster_size``; empty if none (or
-    fewer than ``cluster_size`` with ``equal_clusters``)."""
+            home: np.ndarray, rule: ClusterRule, rng: np.random.Generator) -> tuple[np.ndarray, float]:
+    """((k, nq) configurations, roll_rad): collision-free configurations putting the sensor at
+    ``pose_base`` (a viewpoint in the robot base frame, part at turntable angle 0) rolled by
+    ``roll_rad`` about its optical axis (the first roll of ``roll_sequence_rad`` that works), at
+    most ``cluster_size``; empty (roll 0) if none, or fewer than ``cluster_size`` with
+    ``equal_clusters``."""
     arm = checker.arm
     for roll in roll_sequence_rad(rule.roll_step_deg):
         rolled = pose_base @ homogeneous(rot_z(roll), np.zeros(3))
@@ -49,8 +51,8 @@ def realise(pose_base: np.ndarray, ik: ArmIK, checker: CollisionChecker, limits:
         else:
             found = _turntable(rolled, ik, checker, rule, rng)
         if len(found) >= (rule.cluster_size if rule.equal_clusters else 1):
-            return found
-    return np.zeros((0, arm.model.nq))
+            return found, float(roll)
+    return np.zeros((0, arm.model.nq)), 0.0
 
 
 def _turntable(pose: np.ndarray, ik: ArmIK, checker: CollisionChecker, rule: ClusterRule,

@@ -24,8 +24,7 @@ def demo_route(platform_options: dict | None = None, seed: int = 0):
     dirs /= np.linalg.norm(dirs, axis=1, keepdims=True)
     cands = Viewpoints.looking(centre - 0.6 * dirs, dirs)
     platform = ArmPlatform(parse_options(ArmPlatform.Options, platform_options or {"tool_rpy_deg": [0, -30, 0]}, "platform"))
-    keep = platform.filter(scene, cands, ctx)
-    cands = cands.subset(np.flatnonzero(keep))
+    cands = platform.realise(scene, cands, ctx)  # the kept views, rolled as the arm holds them
     travel = platform.travel_model(scene, cands, ctx)
     sel = Selection(chosen=np.arange(len(cands)), status="heuristic")
     return platform, scene, cands, platform.route(scene, cands, sel, travel, ctx)

@@ -16,6 +16,7 @@ from vcpp.stages import Leg, Route, Selection, StageBase, StageContext, cluster_
 from .armsetup import ArmSetup, build_setup
 from .configs import realise
 from .ordering import order_and_pick, pick_nodes
+from .robot import rot_z
 from .trajectory import build_cycle
 from .travel import ArmTravel
 
@@ -87,7 +88,8 @@ class ArmPlatform(StageBase):
         super().__init__(options)
         self._setup: ArmSetup | None = None
         self._scene_id: int | None = None
-        self._clusters: dict[bytes, np.ndarray] = {}
+        self._clusters: dict[bytes, tuple[np.ndarray, float]] = {}  # pose -> (configurations, roll_rad)
+        self._applied: dict[bytes, float] = {}  # realised pose -> roll applied to the sampled one
 
     # -- stage API --------------------------------------------------------------------------
     def prepare(self, scene: Scene, ctx: StageContext) -> None:
@@ -105,6 +107,21 @@ class ArmPlatform(StageBase):
 
     def filter(self, scene: Scene, candidates: Viewpoints, ctx: StageContext) -> np.ndarray:
         return np.array([len(c) > 0 for c in self.clusters(scene, candidates, ctx)], bool)
+
+    def realise(self, scene: Scene, candidates: Viewpoints, ctx: StageContext) -> Viewpoints:
+        """The kept candidates with the roll about the optical axis their configurations use
+        (registered under the rolled pose too, with roll 0, so later stages find them)."""
+        keep = np.flatnonzero(self.filter(scene, candidates, ctx))
+        kept = candidates.subset(keep)
+        rotations = kept.rotations.copy()
+        for i, (p, r) in enumerate(zip(kept.positions_m, kept.rotations)):
+            configs, roll = self._clusters[_key(p, r)]
+            if roll != 0.0:
+                rotations[i] = r @ rot_z(roll)
+                rolled = _key(p, rotations[i])
+                self._clusters.setdefault(rolled, (configs, 0.0))
+                self._applied[rolled] = self._applied.get(_key(p, r), 0.0) + roll
+        return Viewpoints(positions_m=kept.positions_m.copy(), rotations=rotations)
 
     def travel_model(self, scene: Scene, candidates: Viewpoints, ctx: StageContext) -> ArmTravel:
         setup = self.setup(scene, ctx)
@@ -137,11 +154,16 @@ class ArmPlatform(StageBase):
             raise StageError(f"arm: {exc}") from None
         legs = tuple(self._legs(setup, cycle))
         extras = setup.extras(cycle)
+        # roll of the reached pose about the route's candidate (0 for realised candidates), and
+        # the roll realise() applied to the sampled viewpoint before that
         extras["scan_roll_deg"] = [_roll_deg(np.asarray(p)[:3, :3], candidates.rotations[c])
                                    for p, c in zip(extras["scan_poses"], order)]
+        extras["sampled_roll_deg"] = [_wrap_deg(r + np.degrees(self._applied.get(
+            _key(candidates.positions_m[c], candidates.rotations[c]), 0.0)))
+            for r, c in zip(extras["scan_roll_deg"], order)]
         extras["plan_json"] = {key: extras[key] for key in (
-            "cycle_s", "joint_names", "home", "configurations", "scan_times_s", "scan_roll_deg", "ik",
-            "motions", "collision_queries")}
+            "cycle_s", "joint_names", "home", "configurations", "scan_times_s", "scan_roll_deg",
+            "sampled_roll_deg", "ik", "motions", "collision_queries")}
         return Route(order=order, legs=legs, home_m=setup.sensor_world(setup.home)[:3, 3],
                      travel_s=float(sum(cycle.leg_durations_s)), inspection_s=cycle.inspection_s * len(order),
                      nodes=nodes, extras=extras)
@@ -152,7 +174,7 @@ class ArmPlatform(StageBase):
         if self._setup is None or self._scene_id != id(scene) or stale:
             self._setup = build_setup(scene, self.options, ctx)
             self._scene_id = id(scene)
-            self._clusters = {}
+            self._clusters, self._applied = {}, {}
         return self._setup
 
     def clusters(self, scene: Scene, candidates: Viewpoints, ctx: StageContext) -> list[np.ndarray]:
@@ -161,12 +183,12 @@ class ArmPlatform(StageBase):
         out = []
         with ctx.progress.bar(len(candidates), "arm IK") as bar:
             for p, r in zip(candidates.positions_m, candidates.rotations):
-                key = p.tobytes() + r.tobytes()
+                key = _key(p, r)
                 if key not in self._clusters:
                     pose = setup.world_to_base(p, r)
                     self._clusters[key] = realise(pose, setup.ik, setup.checker, setup.limits,
                                                   setup.home, setup.rule, setup.rng)
-                out.append(self._clusters[key])
+                out.append(self._clusters[key][0])
                 bar.update()
         return out
 
@@ -184,6 +206,13 @@ class ArmPlatform(StageBase):
             legs.append(Leg(points_m=pts, duration_s=float(duration)))
         return legs
 
+
+def _key(position_m: np.ndarray, rotation: np.ndarray) -> bytes:
+    return np.ascontiguousarray(position_m, float).tobytes() + np.ascontiguousarray(rotation, float).tobytes()
+
+
+def _wrap_deg(angle_deg: float) -> float:
+    return float((angle_deg + 180.0) % 360.0 - 180.0)
 
 
 def _roll_deg(reached: np.ndarray, planned: np.ndarray) -> float:

@@ -5,7 +5,7 @@ from vcpp.stages.checker import CheckReport, Checker
 from vcpp.stages.command import Command
 from vcpp.stages.exporter import Exporter
 from vcpp.stages.patcher import Patcher
-from vcpp.stages.platform import Leg, Platform, Route
+from vcpp.stages.platform import Leg, Platform, Route, realisable
 from vcpp.stages.sampler import Sampler, SamplingProblem
 from vcpp.stages.solver import CoverProblem, Selection, Solver
 from vcpp.stages.target import Target
@@ -19,5 +19,5 @@ __all__ = [
     "KINDS", "HOME", "CheckReport", "Checker", "Command", "CoverProblem", "Exporter", "Leg",
     "Patcher", "Platform", "Route", "Sampler", "SamplingProblem", "Selection", "Solver",
     "StageBase", "StageContext", "Target", "TravelModel", "VisibilityModel", "cluster_nodes",
-    "tour_time_s",
+    "realisable", "tour_time_s",
 ]

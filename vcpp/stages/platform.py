@@ -69,6 +69,15 @@ class Platform(Protocol):
         """(n,) bool: candidates the platform can realise (reachability, IK, collision)."""
         ...
 
+    def realise(self, scene: Scene, candidates: Viewpoints, ctx: StageContext) -> Viewpoints:
+        """Optional, for a platform that adjusts the poses it can reach (an arm rolling a view
+        about its optical axis to find a collision-free IK): the candidates ``filter`` keeps, in
+        their order, each with the camera pose the platform will actually use. Only a rotation
+        about the optical axis may change (same position and axis); realising the result again
+        changes nothing. When present, the pipeline computes visibility, travel and the route on
+        these poses (see ``realisable``)."""
+        ...
+
     def travel_model(self, scene: Scene, candidates: Viewpoints, ctx: StageContext) -> TravelModel:
         """Travel costs between the (filtered) candidates, for sequencing solvers."""
         ...
@@ -79,3 +88,12 @@ class Platform(Protocol):
     ) -> Route:
         """Order (unless the selection is ordered), connect and time the chosen viewpoints."""
         ...
+
+
+def realisable(platform: Platform, scene: Scene, candidates: Viewpoints, ctx: StageContext) -> Viewpoints:
+    """The candidates ``platform`` can realise, as the poses it will use: its ``realise`` when it
+    has one, else the ``filter`` subset unchanged."""
+    realise = getattr(platform, "realise", None)
+    if realise is not None:
+        return realise(scene, candidates, ctx)
+    return candidates.subset(np.flatnonzero(platform.filter(scene, candidates, ctx)))

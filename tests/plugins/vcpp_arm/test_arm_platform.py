@@ -41,7 +41,8 @@ def test_fixed_route_scans_exactly_at_the_viewpoints(fixed):
         ts = cycle.scan_times_s[k]
         q, v, _ = sample(list(cycle.segments), np.array([ts, ts + 0.5 * cycle.inspection_s]), cycle.home)
         assert np.allclose(q, cycle.configurations[k], atol=1e-9) and np.allclose(v, 0, atol=1e-9)
-    rolls = np.mod(np.round(route.extras["scan_roll_deg"], 6), 180.0)
+    assert np.allclose(route.extras["scan_roll_deg"], 0.0, atol=1e-6)  # realised: no further roll
+    rolls = np.mod(np.round(route.extras["sampled_roll_deg"], 6), 180.0)
     assert np.all((rolls < 1e-6) | (rolls > 180 - 1e-6) | (np.mod(rolls, 30.0) < 1e-6))  # 30-deg steps
     assert route.travel_s == pytest.approx(sum(leg.duration_s for leg in route.legs))
     assert cycle.duration_s == pytest.approx(route.total_s)

@@ -37,20 +37,28 @@ FIXED = ["ga-scp+ga-tsp", "greedy-scp+ga-tsp", "rkga-sctsp", "cover-lkh-ls"]
 TURNING = ["tsp", "greedy-scp+gtsp", "rkga-scgtsp", "cover-lkh-ls"]
 # thesis ch. 7: object 1 on a 0.7 m table, object 2 on a 0.5 m table, 0.9 m from the robot;
 # ch. 8: four objects on a 0.5 m turntable 1.6 m in front, 5 configurations per cluster, HS/LS
+# delta: 99.5 % (thesis) where some candidate set can cover the part, else 95 % (the bunnies and
+# the large fandisk leave 2-4 % of their patches unseen by every reachable, collision-free view)
 CASES = {
-    "fixed-fandisk": dict(file=FANDISK, size=(0.24, 0.47, 0.30), rot=(0, 0, 90), table=(0.9, 0.3, 0.7), tt=None),
-    "fixed-bunny": dict(file=BUNNY, size=(0.20, 0.30, 0.30), rot=UPRIGHT_BUNNY, table=(0.9, 0.3, 0.5), tt=None),
+    "fixed-fandisk": dict(file=FANDISK, size=(0.24, 0.47, 0.30), rot=(0, 0, 90), table=(0.9, 0.3, 0.7), tt=None,
+                          ratio=0.995),
+    "fixed-bunny": dict(file=BUNNY, size=(0.20, 0.30, 0.30), rot=UPRIGHT_BUNNY, table=(0.9, 0.3, 0.5), tt=None,
+                        ratio=0.95),
 }
 for speed, label in ((6.98, "HS"), (2.88, "LS")):
-    for name, file, size, rot in (("fandisk", FANDISK, (0.24, 0.47, 0.30), (0, 0, 90)),
-                                  ("bunny", BUNNY, (0.20, 0.30, 0.30), UPRIGHT_BUNNY),
-                                  ("fandisk-large", FANDISK, (0.45, 0.70, 0.50), (0, 0, 90)),
-                                  ("bunny-large", BUNNY, (0.50, 0.55, 0.60), UPRIGHT_BUNNY)):
-        CASES[f"turntable-{name}-{label}"] = dict(file=file, size=size, rot=rot, table=(1.6, 0.35, 0.5), tt=speed)
+    for name, file, size, rot, ratio in (("fandisk", FANDISK, (0.24, 0.47, 0.30), (0, 0, 90), 0.995),
+                                         ("bunny", BUNNY, (0.20, 0.30, 0.30), UPRIGHT_BUNNY, 0.95),
+                                         ("fandisk-large", FANDISK, (0.45, 0.70, 0.50), (0, 0, 90), 0.95),
+                                         ("bunny-large", BUNNY, (0.50, 0.55, 0.60), UPRIGHT_BUNNY, 0.95)):
+        CASES[f"turntable-{name}-{label}"] = dict(file=file, size=size, rot=rot, table=(1.6, 0.35, 0.5), tt=speed,
+                                                  ratio=ratio)
+# the thesis's main tables first (7.2, 8.2 HS/LS, 7.3, 8.3-8.5 HS), then the other LS variants
+ORDER = ["fixed-fandisk", "turntable-fandisk-HS", "turntable-fandisk-LS", "fixed-bunny", "turntable-bunny-HS",
+         "turntable-fandisk-large-HS", "turntable-bunny-large-HS", "turntable-bunny-LS",
+         "turntable-fandisk-large-LS", "turntable-bunny-large-LS"]
 
 CAMERA = Camera.from_fov(width_px=536, height_px=371, hfov_deg=30.0, vfov_deg=21.0, depth_min_m=0.4,
                          depth_max_m=1.0, max_incidence_rad=np.radians(75.0))          # thesis Table 7.1
-REQUIREMENT = Requirement(multiplicity=1, ratio=0.995)
 
 
 def stage(plugins, kind, name, options):
@@ -74,19 +82,20 @@ def prepare(plugins, case: dict, sizes: list[int], patches_n: int, seed: int, po
     platform = stage(plugins, "platforms", "arm", platform_opts)
     timings["scene_s"] = time.perf_counter() - t0
     t0 = time.perf_counter()
-    problem = SamplingProblem(scene=scene, patches=patches, camera=CAMERA, requirement=REQUIREMENT,
+    problem = SamplingProblem(scene=scene, patches=patches, camera=CAMERA, requirement=Requirement(multiplicity=1, ratio=case["ratio"]),
                               admissible=lambda p: platform.admissible(scene, p))
     pool = stage(plugins, "samplers", "dilation", {"count": int(pool_factor * max(sizes))}).sample(problem, ctx)
     timings["sample_s"] = time.perf_counter() - t0
     t0 = time.perf_counter()
-    keep = np.flatnonzero(platform.filter(scene, pool, ctx))
+    realised = platform.realise(scene, pool, ctx)  # the valid views, rolled as the arm holds them
     timings["filter_s"] = time.perf_counter() - t0
-    order = ctx.rng.permutation(keep)
-    return dict(ctx=ctx, scene=scene, patches=patches, platform=platform, pool=pool, valid=order,
+    order = ctx.rng.permutation(len(realised))
+    return dict(ctx=ctx, scene=scene, patches=patches, platform=platform, pool=realised, valid=order,
                 timings=timings, sampled=len(pool))
 
 
-def run_size(plugins, prep: dict, size: int, solvers: list[str], trials: int, ga: dict, seed: int) -> dict:
+def run_size(plugins, prep: dict, size: int, solvers: list[str], trials: int, ga: dict, seed: int,
+             requirement: Requirement) -> dict:
     scene, platform, ctx = prep["scene"], prep["platform"], prep["ctx"]
     if len(prep["valid"]) < size:
         raise SystemExit(f"only {len(prep['valid'])} valid candidates, {size} asked")
@@ -97,9 +106,9 @@ def run_size(plugins, prep: dict, size: int, solvers: list[str], trials: int, ga
     t0 = time.perf_counter()
     travel = platform.travel_model(scene, cands, ctx)
     travel_s = time.perf_counter() - t0
-    problem = CoverProblem(visibility=vis, requirement=REQUIREMENT, candidates=cands, travel=travel)
+    problem = CoverProblem(visibility=vis, requirement=requirement, candidates=cands, travel=travel)
     out = {"candidates": size, "nodes": int(len(travel.node_candidate)), "visibility_s": vis_s,
-           "travel_model_s": travel_s, "solvers": {}}
+           "travel_model_s": travel_s, "ratio": requirement.ratio, "trials": trials, "ga": dict(ga), "solvers": {}}
     for name in solvers:
         if name not in plugins.solvers:
             out["solvers"][name] = {"missing": True}
@@ -230,9 +239,34 @@ def micro(repeats: int = 5) -> str:
     return "\n".join(lines)
 
 
+def run_case(plugins, name: str, args, ga: dict, results: dict) -> None:
+    """Every size of one case, the results file rewritten after each size (``--resume`` skips
+    the sizes it already holds at the same trial count)."""
+    case = CASES[name]
+    done = {s["candidates"]: s for s in results.get(name, []) if s.get("trials") == args.trials}
+    todo = [s for s in args.sizes if s not in done]
+    if not todo:
+        return
+    solvers = args.solvers or (TURNING if case["tt"] else FIXED)
+    requirement = Requirement(multiplicity=1, ratio=args.ratio or case["ratio"])
+    t0 = time.perf_counter()
+    prep = prepare(plugins, case, args.sizes, args.patches, args.seed, args.pool_factor)
+    print(f"{name}: {prep['sampled']} sampled, {len(prep['valid'])} IK-valid "
+          f"(filter {prep['timings']['filter_s']:.1f} s)", flush=True)
+    for size in todo:
+        print(f"  {size} candidates", flush=True)
+        r = run_size(plugins, prep, size, solvers, args.trials, ga, args.seed, requirement)
+        r["timings"] = prep["timings"]
+        r["case_wall_s"] = time.perf_counter() - t0
+        done[size] = r
+        results[name] = [done[s] for s in sorted(done)]
+        if args.out:
+            args.out.write_text(json.dumps(results, indent=1, default=float))
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--cases", nargs="*", default=list(CASES), choices=list(CASES))
+    ap.add_argument("--cases", nargs="*", default=ORDER, choices=ORDER)
     ap.add_argument("--sizes", nargs="*", type=int, default=[200, 300, 400])
     ap.add_argument("--trials", type=int, default=10)
     ap.add_argument("--patches", type=int, default=600)
@@ -241,7 +275,8 @@ def main(argv=None) -> int:
     ap.add_argument("--solvers", nargs="*", default=None)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--pool-factor", type=float, default=2.5, help="sampled / wanted candidates")
-    ap.add_argument("--ratio", type=float, default=None, help="coverage ratio (default: thesis 0.995)")
+    ap.add_argument("--ratio", type=float, default=None, help="coverage ratio (default: per case, see CASES)")
+    ap.add_argument("--resume", action="store_true", help="keep the sizes --out already holds")
     ap.add_argument("--out", type=Path, default=None)
     ap.add_argument("--format", type=Path, default=None, help="only print the tables of a results file")
     ap.add_argument("--micro", action="store_true", help="only time IK, collision, ruckig, bounds, motions")
@@ -254,27 +289,10 @@ def main(argv=None) -> int:
         print(markdown(results) + "\n\n" + gains(results))
         return 0
     plugins = load_plugins()
-    if args.ratio is not None:
-        global REQUIREMENT
-        REQUIREMENT = Requirement(multiplicity=1, ratio=args.ratio)
     ga = {"population": args.population, "generations": args.generations}
-    results = {}
-    for name in args.cases:
-        case = CASES[name]
-        solvers = args.solvers or (TURNING if case["tt"] else FIXED)
-        t0 = time.perf_counter()
-        prep = prepare(plugins, case, args.sizes, args.patches, args.seed, args.pool_factor)
-        print(f"{name}: {prep['sampled']} sampled, {len(prep['valid'])} IK-valid "
-              f"(filter {prep['timings']['filter_s']:.1f} s)", flush=True)
-        results[name] = []
-        for size in args.sizes:
-            print(f"  {size} candidates", flush=True)
-            r = run_size(plugins, prep, size, solvers, args.trials, ga, args.seed)
-            r["timings"] = prep["timings"]
-            r["case_wall_s"] = time.perf_counter() - t0
-            results[name].append(r)
-        if args.out:
-            args.out.write_text(json.dumps(results, indent=1, default=float))
+    results = json.loads(args.out.read_text()) if args.resume and args.out and args.out.exists() else {}
+    for name in sorted(args.cases, key=ORDER.index):
+        run_case(plugins, name, args, ga, results)
     print(markdown(results))
     return 0
 

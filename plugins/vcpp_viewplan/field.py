@@ -3,10 +3,21 @@
 from __future__ import annotations
 
 import numpy as np
-from threadpoolctl import threadpool_limits
+from threadpoolctl import ThreadpoolController
 
 CHUNK_PAIRS = 500_000
 """Point-patch pairs handled per numpy pass (bounds memory to about 40 MB)."""
+
+_THREADPOOLS: ThreadpoolController | None = None
+"""Built once: constructing a controller scans the loaded libraries (about 6 ms each time)."""
+
+
+def _single_threaded():
+    """A context in which BLAS uses one thread (its products here are tiny: threads only contend)."""
+    global _THREADPOOLS
+    if _THREADPOOLS is None:
+        _THREADPOOLS = ThreadpoolController()
+    return _THREADPOOLS.limit(limits=1)
 
 
 def attraction(
@@ -28,15 +39,15 @@ def attraction(
     c2 = np.einsum("pk,pk->p", c, c)
     nc = np.einsum("pk,pk->p", nrm, c)
     step = max(1, CHUNK_PAIRS // max(len(live), 1))
-    for s in range(0, len(pts), step):
-        p = pts[s:s + step]
-        # pairwise |c - p|^2 and n.(c - p) from 3-term sums (BLAS is slow for inner size 3)
-        r2 = np.maximum(c2[None, :] + np.einsum("bk,bk->b", p, p)[:, None] - 2.0 * _dot3(p, c), 0.0)
-        pull = (r2 < inclusion_m ** 2) & (r2 > 1e-18)
-        if facing_only:
-            pull &= (nc[None, :] - _dot3(p, nrm)) < 0
-        coef = np.where(pull, w[None, :] / (r2 * np.sqrt(r2) + 1e-300), 0.0)
-        with threadpool_limits(1):  # tiny products: BLAS threads only contend
+    with _single_threaded():
+        for s in range(0, len(pts), step):
+            p = pts[s:s + step]
+            # pairwise |c - p|^2 and n.(c - p) from 3-term sums (BLAS is slow for inner size 3)
+            r2 = np.maximum(c2[None, :] + np.einsum("bk,bk->b", p, p)[:, None] - 2.0 * _dot3(p, c), 0.0)
+            pull = (r2 < inclusion_m ** 2) & (r2 > 1e-18)
+            if facing_only:
+                pull &= (nc[None, :] - _dot3(p, nrm)) < 0
+            coef = np.where(pull, w[None, :] / (r2 * np.sqrt(r2) + 1e-300), 0.0)
             dirs[s:s + step] = coef @ c - coef.sum(axis=1)[:, None] * p  # sum coef_i (c_i - p)
     norm = np.linalg.norm(dirs, axis=1)
     ok = norm > 0

@@ -142,3 +142,16 @@ def test_medial_by_3d_thinning_also_gives_shell_candidates(world):
     d = surface_distance(scene.target, vps.positions_m)
     assert d.min() >= D_MIN - 0.5 and d.max() <= D_MAX + 0.5
     assert not inside_box(vps.positions_m, OBSTACLE["size_m"], OBSTACLE["center_xy_m"]).any()
+
+
+@pytest.mark.parametrize("cls", [DilationSampler, MedialSampler], ids=["dilation", "medial"])
+def test_an_instance_reused_across_seeds_samples_as_fresh_ones_do(world, cls):
+    """What tools/bench_viewplan.py relies on when it keeps one sampler per cell for all seeds."""
+    _, _, problem = world
+    options = cls.Options(count=80, max_voxels=300_000)
+    reused = cls(options)
+    for seed in (1, 2, 3):
+        a = reused.sample(problem, testing.context(seed))
+        b = cls(options).sample(problem, testing.context(seed))
+        assert len(a) == 80
+        assert np.array_equal(a.positions_m, b.positions_m) and np.array_equal(a.rotations, b.rotations)

@@ -10,6 +10,9 @@ from .timing import Limits, segment_lower_bound_s
 
 UNREACHABLE_S = 1.0e6
 """Travel time reported when no collision-free motion was found (keeps sums finite for solvers)."""
+FULL_BOUNDS_MAX_NODES = 4000
+"""Up to this many nodes (+ home) a query of at least that many pairs computes every pair's bound
+once (<= 128 MB), so each solver's dense cost matrix is an index into it, not a recomputation."""
 
 
 class ArmTravel:
@@ -30,13 +33,28 @@ class ArmTravel:
         self._paths: dict[tuple[int, int], np.ndarray | None] = {}
         self._times: dict[tuple[int, int], float] = {}
         self._motions = cache if cache is not None else {}  # by configuration bytes, shared
+        self._bounds: np.ndarray | None = None
 
     def config(self, node: int) -> np.ndarray:
         return self._all[node]
 
     def lower_bound_s(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         a, b = np.asarray(a, int), np.asarray(b, int)
+        if self._bounds is not None or (len(self._all) <= FULL_BOUNDS_MAX_NODES and a.size >= len(self._all)):
+            return self.all_bounds_s()[a, b]
         return segment_lower_bound_s(self._all[a], self._all[b], self.limits)
+
+    def all_bounds_s(self) -> np.ndarray:
+        """(N+1, N+1) lower bounds between all nodes and home (last index), computed once."""
+        if self._bounds is None:
+            n = len(self._all)
+            rows = max(1, 1_000_000 // n)
+            bounds = np.empty((n, n))
+            for start in range(0, n, rows):
+                block = self._all[start:start + rows, None, :]
+                bounds[start:start + rows] = segment_lower_bound_s(block, self._all[None, :, :], self.limits)
+            self._bounds = bounds
+        return self._bounds
 
     def travel_s(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         a, b = np.asarray(a, int), np.asarray(b, int)

@@ -92,3 +92,18 @@ def test_a_cycle_with_a_detour_replays_clean(checker, limits, blocked_pair):
     assert sum(cycle.leg_durations_s) == pytest.approx(float(travel.travel_s(np.array([-1, 0, 1]), np.array([0, 1, -1])).sum()))
     result = replay(checker, limits, *cycle.sample(200.0), step_rad=0.01)
     assert result.passed, (result.violations, result.first_collision_s)
+
+
+def test_dense_bound_queries_match_the_pairwise_formula(checker, limits):
+    from vcpp_arm.timing import segment_lower_bound_s
+
+    rng = np.random.default_rng(4)
+    nodes = rng.uniform(-2.0, 2.0, (30, 6))
+    home = np.deg2rad([0, 0, 0, 0, 30, 0])
+    travel = ArmTravel(nodes, np.arange(30), home, limits, MotionPlanner(checker, limits, rng))
+    a, b = rng.integers(-1, 30, 500), rng.integers(-1, 30, 500)
+    every = np.vstack([nodes, home])
+    direct = segment_lower_bound_s(every[a], every[b], limits)
+    assert np.array_equal(travel.lower_bound_s(a, b), direct)  # the cached all-pairs table
+    assert travel.all_bounds_s().shape == (31, 31)
+    assert np.array_equal(travel.lower_bound_s(a[:3], b[:3]), direct[:3])

@@ -10,6 +10,7 @@ method's gap to optimal on that candidate set is visible.
     python tools/bench_viewplan.py --quick                 # a few minutes
     python tools/bench_viewplan.py --seeds 10 --json out.json --markdown out.md
     python tools/bench_viewplan.py --tables 3.3 --seeds 3
+    python tools/bench_viewplan.py --tables 4.9 --json tools/results/viewplan/fig_4_9_sweep.jsonl --resume
 """
 
 from __future__ import annotations
@@ -82,12 +83,14 @@ def camera_k(incidence_deg, depth):
 
 # -- one run: sample (with rounds), visibility, every solver ------------------------------------------
 
-def run_cell(scene, patches, camera, req, sampler_spec, solver_specs, platform_opts, seed):
+def run_cell(scene, patches, camera, req, sampler, solver_specs, platform_opts, seed):
+    """One seed of one cell. ``sampler``: a sampler stage, or a (name, options) spec; an instance
+    reused across seeds keeps its seed-independent voxel grids and medial object."""
     platform = stage("platforms", "multirotor", platform_opts)
     problem = SamplingProblem(scene=scene, patches=patches, camera=camera, requirement=req,
                               admissible=lambda p: platform.admissible(scene, p))
-    name, opts = sampler_spec
-    sampler = stage("samplers", name, opts)
+    if isinstance(sampler, tuple):
+        sampler = stage("samplers", *sampler)
     vism = stage("visibility_models", "pinhole", {})
     greedy = stage("solvers", "greedy", {})
     ctx = testing.context(seed)
@@ -148,7 +151,8 @@ def cells(table: str, quick: bool):
                    Requirement(multiplicity=2, ratio=1.0), samplers, {"greedy": ("greedy", {}), "rkga": rk}, plat)
     elif table == "4.9":
         plat = {"clearance_m": 1.0, "min_altitude_m": 1.0, "max_altitude_m": 400.0}
-        grid = [(30, 600), (30, 1200)] if quick else [(30, 1000), (50, 2000)]
+        # the thesis's x axis is the number of sampled candidates: a sweep at both depths
+        grid = [(30, 600), (30, 1200)] if quick else [(d, n) for d in (30, 50) for n in FIG_4_9_COUNTS]
         scenes = {label: build("boxes", {"boxes": boxes}, 1200 if quick else 2500)
                   for label, boxes in BUILDING_SETS.items()}
         for depth, count in grid:  # every set early, so a cut-short run still covers all four
@@ -178,20 +182,31 @@ def cells(table: str, quick: bool):
         raise SystemExit(f"unknown table {table!r} (3.3, 3.4, 4.9, 5.2)")
 
 
-SEEDS = {"4.9": 1}
-"""Seeds per table when --seeds is not given (Fig. 4.9 has 16 cells x 3 samplers)."""
+FIG_4_9_COUNTS = (500, 1000, 2000)
+"""Candidate counts of the Fig. 4.9 sweep (at depth 30 and 50 m)."""
+
+ILP_TIME_S = {"4.9": 5.0}
+"""ILP time limit per table when --ilp-time is not given (others: 30 s, --quick 5 s): Fig. 4.9's
+sweep has 24 cells x 3 samplers x 10 seeds."""
 
 
 def run_table(table, seeds, quick, ilp_time, log, done=frozenset()):
+    """Seed-major: every cell and sampler gets seed 0 before any gets seed 1, so a run cut short
+    still covers the whole design. Sampler instances persist across seeds (their voxel grids and
+    medial object do not depend on the seed; results are the same as with fresh instances)."""
     results = []
-    for label, scene, pts, cam, req, samplers, solvers, plat in cells(table, quick):
-        solvers = {**solvers, "ilp": ("ilp", {"time_limit_s": ilp_time})}
-        for sname, spec in samplers.items():
-            for seed in range(seeds):
+    grid = list(cells(table, quick))
+    instances = {}
+    for seed in range(seeds):
+        for label, scene, pts, cam, req, samplers, solvers, plat in grid:
+            with_ilp = {**solvers, "ilp": ("ilp", {"time_limit_s": ilp_time})}
+            for sname, (kind, opts) in samplers.items():
                 if (table, label, sname, seed) in done:
                     continue
-                r = run_cell(scene, pts, cam, req, spec, solvers, plat, seed)
-                r.update(table=table, cell=label, sampler=sname, seed=seed, patches=len(pts))
+                if (label, sname) not in instances:
+                    instances[label, sname] = stage("samplers", kind, opts)
+                r = run_cell(scene, pts, cam, req, instances[label, sname], with_ilp, plat, seed)
+                r.update(table=table, cell=label, sampler=sname, seed=seed, patches=len(pts), ilp_limit_s=ilp_time)
                 results.append(r)
                 log.write(json.dumps(r) + "\n")
                 log.flush()
@@ -216,6 +231,10 @@ def summarise(results) -> str:
     lines = []
     for table in sorted({r["table"] for r in results}):
         rows = [r for r in results if r["table"] == table]
+        if table == "4.9":  # one sweep per ILP limit (older records ran at 30 s and carry no limit)
+            for limit in sorted({r.get("ilp_limit_s", 30.0) for r in rows}):
+                lines += sweep_tables([r for r in rows if r.get("ilp_limit_s", 30.0) == limit])
+            continue
         solvers = list(rows[0]["solvers"])
         lines.append(f"\n#### {table} (up to {len({r['seed'] for r in rows})} seeds per cell, runs in brackets; "
                      f"{rows[0]['patches']} patches)\n")
@@ -240,6 +259,96 @@ def summarise(results) -> str:
                                f"{ms([v['time_s'] for v in sel])}")
                 lines.append("| " + " | ".join(row) + " |")
     return "\n".join(lines) + "\n"
+
+
+# -- Fig. 4.9: a compact sweep table and the thesis's percentages ----------------------------------
+
+SWEEP_SOLVERS = ("greedy", "rkga", "ilp")
+
+
+def _sweep_key(cell: str) -> tuple:
+    """'set1 64x79x13 fod 30 n 1000' -> (30, 1000, 'set1 64x79x13')."""
+    head, _, rest = cell.partition(" fod ")
+    depth, _, count = rest.partition(" n ")
+    return int(depth), int(count), head
+
+
+def _sweep_groups(rows) -> dict:
+    """{(depth, count, set): {sampler: [runs]}} in (depth, count, set) order."""
+    groups: dict = {}
+    for r in sorted(rows, key=lambda r: (_sweep_key(r["cell"]), r["seed"])):
+        groups.setdefault(_sweep_key(r["cell"]), {}).setdefault(r["sampler"], []).append(r)
+    return groups
+
+
+def _n_cell(group, solver) -> str:
+    runs = [g["solvers"][solver] for g in group]
+    met = sum(_covers(v, g) for v, g in zip(runs, group))
+    return ms([v["n"] for v in runs]) + ("" if met == len(runs) else f" ({met}/{len(runs)} met)")
+
+
+def sweep_tables(rows) -> list[str]:
+    """Per (depth, count, set, sampler): n_res of greedy / rkga / ilp (mean ± std over seeds), the
+    ILP lower bound, delta and seconds; then medial's % fewer viewpoints as the thesis counts them."""
+    groups = _sweep_groups(rows)
+    limit = rows[0].get("ilp_limit_s", 30.0)
+    lines = [f"\n#### 4.9 (up to {len({r['seed'] for r in rows})} seeds per cell, runs in brackets; "
+             f"{len(groups)} cells; ILP limit {limit:g} s)\n",
+             "| fod m | candidates | set | sampler (runs) | greedy n | rkga n | ilp n | ILP lower bound (proved) "
+             "| rkga delta % | s: sampler / rkga / ilp |", "|" + "---|" * 10]
+    for (depth, count, label), by_sampler in groups.items():
+        for sampler, group in by_sampler.items():
+            lbs = [g["solvers"]["ilp"]["lb"] for g in group]
+            proved = sum(g["solvers"]["ilp"]["status"] == "optimal" for g in group)
+            secs = " / ".join(f"{np.median(v):.1f}" for v in (
+                [g["sampler_s"] for g in group], [g["solvers"]["rkga"]["time_s"] for g in group],
+                [g["solvers"]["ilp"]["time_s"] for g in group]))
+            lines.append(f"| {depth} | {count} | {label} | {sampler} ({len(group)}) | "
+                         + " | ".join(_n_cell(group, s) for s in SWEEP_SOLVERS)
+                         + f" | {ms(lbs)} ({proved}/{len(group)}) | "
+                         f"{ms([100 * g['solvers']['rkga']['delta'] for g in group])} | {secs} |")
+    return lines + ["", *percent_fewer(groups)]
+
+
+def _fewer(groups, other: str, solver: str, keys, met_only: bool) -> float | None:
+    """Mean over cells of 100 (n_other - n_medial) / n_other, n = mean over seeds (thesis 4.3.2)."""
+    values = []
+    for key in keys:
+        pair = [groups[key].get(s) for s in ("medial", other)]
+        if not all(pair):
+            continue
+        if met_only and not all(g["solvers"][solver]["met"] for group in pair for g in group):
+            continue
+        mo, ot = (np.mean([g["solvers"][solver]["n"] for g in group]) for group in pair)
+        values.append(100.0 * (ot - mo) / ot)
+    return float(np.mean(values)) if values else None
+
+
+def percent_fewer(groups) -> list[str]:
+    """Medial's % fewer viewpoints than dilation and than offset: per set (mean over the depth x
+    count cells), overall (mean over sets), and per candidate count."""
+    sets = list(dict.fromkeys(k[2] for k in groups))
+    counts = sorted({k[1] for k in groups})
+    rows = [(label, [k for k in groups if k[2] == label], False) for label in sets]
+    overall = lambda keys: float(np.mean([v for v in keys if v is not None])) if any(v is not None for v in keys) else None
+    fmt = lambda v: "-" if v is None else f"{v:.1f}"
+    head = [f"{o} {s}" for o in ("dilation", "offset") for s in SWEEP_SOLVERS]
+    lines = ["Medial's **% fewer viewpoints** (positive: medial needs fewer), mean over the (fod, count) "
+             "cells of 100 (n_other - n_medial) / n_other with n the mean over seeds; overall = mean over "
+             "the four sets (thesis: 16.0 % vs dilation, 39.7 % vs offset).\n",
+             "| set | " + " | ".join(f"vs {h}" for h in head) + " |", "|" + "---|" * (len(head) + 1)]
+    for label, keys, met in rows:
+        lines.append(f"| {label} | " + " | ".join(
+            fmt(_fewer(groups, o, s, keys, met)) for o in ("dilation", "offset") for s in SWEEP_SOLVERS) + " |")
+    for title, met in (("**overall**", False), ("overall, cells where every run met 99 %", True)):
+        lines.append(f"| {title} | " + " | ".join(fmt(overall(
+            [_fewer(groups, o, s, [k for k in groups if k[2] == label], met) for label in sets]))
+            for o in ("dilation", "offset") for s in SWEEP_SOLVERS) + " |")
+    for count in counts:
+        lines.append(f"| all sets, {count} candidates | " + " | ".join(fmt(overall(
+            [_fewer(groups, o, s, [k for k in groups if k[2] == label and k[1] == count], False) for label in sets]))
+            for o in ("dilation", "offset") for s in SWEEP_SOLVERS) + " |")
+    return lines
 
 
 def _best_other(g):
@@ -296,7 +405,7 @@ def decoder_speed(generations: int = 6) -> str:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--tables", default="3.3,3.4,4.9,5.2")
-    ap.add_argument("--seeds", type=int, default=None, help="seeds per cell (default 10; Fig. 4.9: 1)")
+    ap.add_argument("--seeds", type=int, default=None, help="seeds per cell (default 10)")
     ap.add_argument("--quick", action="store_true", help="smaller scenes and candidate sets, 2 seeds")
     ap.add_argument("--ilp-time", type=float, default=None, help="ILP time limit per solve (s)")
     ap.add_argument("--json", type=Path, default=Path("/tmp/bench_viewplan.jsonl"))
@@ -311,15 +420,15 @@ def main(argv=None) -> int:
     if args.summarise:
         results = [json.loads(line) for f in args.summarise for line in f.read_text().splitlines() if line.strip()]
     else:
-        ilp_time = args.ilp_time or (5.0 if args.quick else 30.0)
+        default_ilp = args.ilp_time or (5.0 if args.quick else 30.0)
         results = []
         if args.resume and args.json.exists():
             results = [json.loads(line) for line in args.json.read_text().splitlines() if line.strip()]
         done = frozenset((r["table"], r["cell"], r["sampler"], r["seed"]) for r in results)
         with args.json.open("a" if args.resume else "w") as log:
             for table in (t.strip() for t in args.tables.split(",")):
-                seeds = args.seeds or SEEDS.get(table, 10)
-                seeds = min(seeds, 2) if args.quick else seeds
+                seeds = min(args.seeds or 10, 2) if args.quick else (args.seeds or 10)
+                ilp_time = args.ilp_time or (default_ilp if args.quick else ILP_TIME_S.get(table, default_ilp))
                 results += run_table(table, seeds, args.quick, ilp_time, log, done)
     text = summarise(results)
     print(text)

@@ -22,13 +22,13 @@ def frustum_pairs(camera: Camera, centres_m: np.ndarray, rotations: np.ndarray, 
     cam = np.einsum("cqk,ckj->cqj", rel, rotations, optimize=False)    # in camera axes
     z = cam[..., 2]
     ok = (z >= camera.depth_min_m) & (z <= camera.depth_max_m)
-    zs = np.where(ok, z, 1.0)
-    u = camera.fx_px * cam[..., 0] / zs + camera.cx_px
-    v = camera.fy_px * cam[..., 1] / zs + camera.cy_px
-    ok &= (u >= 0) & (u <= camera.width_px) & (v >= 0) & (v <= camera.height_px)
+    uz = camera.fx_px * cam[..., 0] + camera.cx_px * z  # pixel coordinates times the depth z > 0
+    vz = camera.fy_px * cam[..., 1] + camera.cy_px * z
+    ok &= (uz >= 0) & (uz <= camera.width_px * z) & (vz >= 0) & (vz <= camera.height_px * z)
     # incidence: angle between the normal and the direction point -> camera
+    # (both sides squared: the compiled kernel's form; cos >= 0 since the incidence is <= 90 deg)
     facing = -np.einsum("cqk,qk->cq", rel, normals[normal_points])
-    dist = np.sqrt(np.einsum("cqk,cqk->cq", rel, rel))
-    ok &= facing >= math.cos(camera.max_incidence_rad) * dist - 1e-12
+    dist2 = np.einsum("cqk,cqk->cq", rel, rel)
+    ok &= facing * facing >= math.cos(camera.max_incidence_rad) ** 2 * dist2
     ok &= facing > 0
     return np.nonzero(ok)

@@ -2,13 +2,15 @@
 
 Test points are grouped into small blocks of similar position and normal; a block is skipped for a
 camera when its bounding sphere lies outside the depth slab or a side plane of the frustum, or
-when its normal cone cannot come within the maximum incidence angle of the camera. Remaining
-points get one early-exit test each; cameras are spread over the cores.
+when its normal cone cannot come within the maximum incidence angle of the camera. Groups of
+blocks are culled the same way first. The points of a remaining block are tested together,
+without branches; cameras are spread over the cores.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numba
 import numpy as np
@@ -17,31 +19,45 @@ from vcpp.model.camera import Camera
 
 numba.config.THREADING_LAYER_PRIORITY = ["omp", "workqueue", "tbb"]
 BLOCK = 16  # points per culling block (one bit each in a uint16 mask)
+SUPER = 8  # blocks per culling group, tested before its blocks
 
 
 @numba.njit(cache=True, inline="always")
-def _passes(cam, c, r, x, nrm):
-    """Does point x (normal nrm) pass the image, depth and incidence tests for camera (c, r)?"""
-    dx, dy, dz = x[0] - c[0], x[1] - c[1], x[2] - c[2]
-    z = dx * r[0, 2] + dy * r[1, 2] + dz * r[2, 2]
-    if z < cam[6] or z > cam[7]:
-        return False
-    u = cam[0] * (dx * r[0, 0] + dy * r[1, 0] + dz * r[2, 0]) / z + cam[2]
-    if u < 0.0 or u > cam[4]:
-        return False
-    v = cam[1] * (dx * r[0, 1] + dy * r[1, 1] + dz * r[2, 1]) / z + cam[3]
-    if v < 0.0 or v > cam[5]:
-        return False
-    facing = -(dx * nrm[0] + dy * nrm[1] + dz * nrm[2])
-    if facing <= 0.0:
-        return False
-    return facing >= cam[8] * math.sqrt(dx * dx + dy * dy + dz * dz) - 1e-12
+def _block_mask(cam, c, rows, xyz, nrm, b):
+    """Bit t set when point b*BLOCK+t projects into the image, lies within the depth range and
+    faces the camera within the maximum incidence. Branch-free over the block's points (NaN
+    padding never passes), so the compiler vectorises it. rows: the camera's depth axis and its
+    pixel axes scaled by fx, cx and fy, cy (so u z and v z need no division)."""
+    cos2 = cam[8] * cam[8]
+    mask = 0
+    for t in range(BLOCK):
+        j = b * BLOCK + t
+        dx, dy, dz = xyz[0, j] - c[0], xyz[1, j] - c[1], xyz[2, j] - c[2]
+        z = dx * rows[0, 0] + dy * rows[0, 1] + dz * rows[0, 2]
+        uz = dx * rows[1, 0] + dy * rows[1, 1] + dz * rows[1, 2]
+        vz = dx * rows[2, 0] + dy * rows[2, 1] + dz * rows[2, 2]
+        facing = -(dx * nrm[0, j] + dy * nrm[1, j] + dz * nrm[2, j])
+        dist2 = dx * dx + dy * dy + dz * dz
+        ok = ((z >= cam[6]) & (z <= cam[7]) & (uz >= 0.0) & (uz <= cam[4] * z) & (vz >= 0.0)
+              & (vz <= cam[5] * z) & (facing > 0.0) & (facing * facing >= cos2 * dist2))
+        mask |= np.uint32(ok) << t
+    return mask
+
+
+@numba.njit(cache=True, inline="always")
+def _popcount(mask):
+    n = 0
+    while mask:
+        mask &= mask - 1
+        n += 1
+    return n
 
 
 @numba.njit(cache=True, inline="always")
 def _block_out(cam, planes, c, r, blk):
     """Can no point of the block pass? blk: sphere centre (3), radius, normal-cone axis (3),
-    cos and sin of (cone half-angle + maximum incidence), that angle."""
+    cos and sin of (cone half-angle + maximum incidence), that angle, the lowest p . axis of its
+    points, and cos(maximum incidence) - 2 sin(half-angle / 2)."""
     dx, dy, dz = blk[0] - c[0], blk[1] - c[1], blk[2] - c[2]
     rho = blk[3]
     z = dx * r[0, 2] + dy * r[1, 2] + dz * r[2, 2]
@@ -55,6 +71,12 @@ def _block_out(cam, planes, c, r, blk):
     dist = math.sqrt(dx * dx + dy * dy + dz * dz)
     if dist <= rho:
         return False
+    # facing slab: each point needs (c - p).n >= cos(beta)|c - p|, and (c - p).n is at most
+    # c.a - min(p.a) + 2 sin(half / 2)|c - p|, with |c - p| within dist -+ rho
+    lead = c[0] * blk[4] + c[1] * blk[5] + c[2] * blk[6] - blk[10]
+    k = blk[11]
+    if lead < k * (dist - rho if k >= 0.0 else dist + rho) - 1e-9:
+        return True
     # cull when the angle between the cone axis and the direction to the camera exceeds
     # phi + beta (phi = half-angle + max incidence, beta = asin(rho / dist)), without trig
     sin_b = rho / dist
@@ -66,32 +88,43 @@ def _block_out(cam, planes, c, r, blk):
 
 
 @numba.njit(cache=True, parallel=True)
-def _scan(cam, planes, centres, rotations, points, normals, blocks, bits):
-    """Pass 1: for each camera and block, a 16-bit mask of the points that pass; counts."""
+def _scan(cam, planes, centres, rotations, xyz, nrm, supers, blocks, bits):
+    """Pass 1: for each camera and block, a 16-bit mask of the points that pass; counts. Blocks
+    are culled SUPER at a time first, by the bounds of their group."""
     counts = np.zeros(len(centres), np.int64)
     for i in numba.prange(len(centres)):
         k = 0
-        for b in range(len(blocks)):
-            if _block_out(cam, planes, centres[i], rotations[i], blocks[b]):
+        c, r = centres[i], rotations[i]
+        rows = np.empty((3, 3))
+        for a in range(3):
+            rows[0, a] = r[a, 2]
+            rows[1, a] = cam[0] * r[a, 0] + cam[2] * r[a, 2]
+            rows[2, a] = cam[1] * r[a, 1] + cam[3] * r[a, 2]
+        for s in range(len(supers)):
+            if _block_out(cam, planes, c, r, supers[s]):
                 continue
-            mask = 0
-            for j in range(b * BLOCK, min((b + 1) * BLOCK, len(points))):
-                if _passes(cam, centres[i], rotations[i], points[j], normals[j]):
-                    mask |= 1 << (j - b * BLOCK)
-                    k += 1
-            bits[i, b] = mask
+            for b in range(s * SUPER, min((s + 1) * SUPER, len(blocks))):
+                if _block_out(cam, planes, c, r, blocks[b]):
+                    continue
+                mask = _block_mask(cam, c, rows, xyz, nrm, b)
+                if mask:
+                    bits[i, b] = mask
+                    k += _popcount(mask)
         counts[i] = k
     return counts
 
 
 @numba.njit(cache=True, parallel=True)
-def _emit(centres, points, normals, order, bits, offsets, lift, shift, vi, pj, origins, directions, lengths):
-    """Pass 2: the passing pairs and their occlusion rays: origin lifted off the surface along
-    its normal (in the occluders' shifted frame), unit direction to the camera, length short of
-    the camera by the lift; float32 for Embree. Point indices are the caller's."""
-    for i in numba.prange(len(centres)):
-        k = offsets[i]
-        c = centres[i]
+def _emit(centres, lifted, order, bits, offsets, first, last, shift, lift, pj, origins, directions, lengths):
+    """Pass 2, for cameras first..last-1: the passing points (from ``offsets[first]`` on, so a
+    batch writes from 0) and their occlusion rays: from the point lifted off the surface
+    (``lifted``, in the occluders' frame shifted by ``shift``) to the camera, as float32 for
+    Embree: origin, unit direction, length short of the camera by ``lift``. Point indices are
+    the caller's."""
+    base = offsets[first]
+    for i in numba.prange(first, last):
+        k = offsets[i] - base
+        c0, c1, c2 = centres[i, 0] - shift[0], centres[i, 1] - shift[1], centres[i, 2] - shift[2]
         for b in range(bits.shape[1]):
             mask = bits[i, b]
             if mask == 0:
@@ -100,17 +133,38 @@ def _emit(centres, points, normals, order, bits, offsets, lift, shift, vi, pj, o
                 if not (mask >> t) & 1:
                     continue
                 j = b * BLOCK + t
-                vi[k] = i
                 pj[k] = order[j]
-                o0 = points[j, 0] + lift * normals[j, 0]
-                o1 = points[j, 1] + lift * normals[j, 1]
-                o2 = points[j, 2] + lift * normals[j, 2]
-                d0, d1, d2 = c[0] - o0, c[1] - o1, c[2] - o2
+                o0, o1, o2 = lifted[j, 0], lifted[j, 1], lifted[j, 2]
+                d0, d1, d2 = c0 - o0, c1 - o1, c2 - o2
                 length = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
-                origins[k, 0], origins[k, 1], origins[k, 2] = o0 - shift[0], o1 - shift[1], o2 - shift[2]
-                directions[k, 0], directions[k, 1], directions[k, 2] = d0 / length, d1 / length, d2 / length
+                inv = 1.0 / length
+                origins[k, 0], origins[k, 1], origins[k, 2] = o0, o1, o2
+                directions[k, 0], directions[k, 1], directions[k, 2] = d0 * inv, d1 * inv, d2 * inv
                 lengths[k] = max(length - lift, 0.0)
                 k += 1
+
+
+@dataclass(frozen=True, eq=False)
+class Scan:
+    """Pass 1's result for a set of cameras: per (camera, block) point masks and, per camera,
+    the range of its passing pairs (``offsets``, (c+1,))."""
+
+    centres: np.ndarray
+    bits: np.ndarray
+    offsets: np.ndarray
+
+    @property
+    def total(self) -> int:
+        return int(self.offsets[-1])
+
+    def batches(self, rays: int):
+        """Camera ranges (first, last) with about ``rays`` pairs each (a camera is never split)."""
+        first, n = 0, len(self.centres)
+        while first < n:
+            last = int(np.searchsorted(self.offsets, self.offsets[first] + rays, side="right")) - 1
+            last = min(max(last, first + 1), n)
+            yield first, last
+            first = last
 
 
 class PointBlocks:
@@ -118,45 +172,89 @@ class PointBlocks:
 
     def __init__(self, points_m: np.ndarray, normals: np.ndarray):
         key = _normal_bin(normals) << np.uint64(30) | _morton(points_m)
-        self.order = np.argsort(key, kind="stable")
+        self.order = np.argsort(key, kind="stable").astype(np.int32)
         self.points = np.ascontiguousarray(points_m[self.order], float)
         self.normals = np.ascontiguousarray(normals[self.order], float)
-        self.blocks = _block_bounds(self.points, self.normals)
+        self.blocks = _block_bounds(self.points, self.normals, BLOCK)
+        self.supers = _block_bounds(self.points, self.normals, BLOCK * SUPER)
+        pad = len(self.blocks) * BLOCK - len(self.points)  # coordinate rows, NaN-padded to whole blocks
+        self.xyz = np.ascontiguousarray(np.concatenate([self.points, np.full((pad, 3), np.nan)]).T)
+        self.nrm = np.ascontiguousarray(np.concatenate([self.normals, np.zeros((pad, 3))]).T)
+        self._lifted_key, self._lifted = None, self.points
 
-    def pairs(self, camera: Camera, centres_m: np.ndarray, rotations: np.ndarray, lift_m: float = 0.0,
-              shift_m: np.ndarray | None = None):
-        """(viewpoint, point) pairs passing the image, depth and incidence tests, sorted by
-        viewpoint (point indices in the caller's order), and their occlusion rays as float32
-        (origins shifted by ``shift_m``, unit directions, lengths)."""
+    def scan(self, camera: Camera, centres_m: np.ndarray, rotations: np.ndarray) -> Scan:
+        """Which points pass the image, depth and incidence tests from each camera."""
         cam, planes = _camera_arrays(camera)
         centres = np.ascontiguousarray(centres_m, float)
         bits = np.zeros((len(centres), len(self.blocks)), np.uint16)
+        supers = _with_incidence(self.supers, camera.max_incidence_rad)
         blocks = _with_incidence(self.blocks, camera.max_incidence_rad)
-        counts = _scan(cam, planes, centres, np.ascontiguousarray(rotations, float), self.points,
-                       self.normals, blocks, bits)
-        offsets = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
-        total = int(counts.sum())
-        vi, pj = np.empty(total, np.int64), np.empty(total, np.int64)
-        origins, directions = np.empty((total, 3), np.float32), np.empty((total, 3), np.float32)
-        lengths = np.empty(total, np.float32)
+        counts = _scan(cam, planes, centres, np.ascontiguousarray(rotations, float), self.xyz, self.nrm,
+                       supers, blocks, bits)
+        offsets = np.zeros(len(centres) + 1, np.int64)
+        np.cumsum(counts, out=offsets[1:])
+        return Scan(centres=centres, bits=bits, offsets=offsets)
+
+    def emit(self, scan: Scan, first: int, last: int, rays: "RayBuffer", pj: np.ndarray,
+             lift_m: float = 0.0, shift_m: np.ndarray | None = None) -> int:
+        """Write the pairs of cameras first..last-1 (their points into ``pj``, their occlusion
+        rays into ``rays`` from row 0); returns how many. Rays start ``lift_m`` off the surface
+        along its normal and end that far short of the camera, in a frame shifted by ``shift_m``."""
+        n = int(scan.offsets[last] - scan.offsets[first])
         shift = np.zeros(3) if shift_m is None else np.asarray(shift_m, float)
-        _emit(centres, self.points, self.normals, self.order, bits, offsets, float(lift_m), shift, vi, pj,
-              origins, directions, lengths)
-        return vi, pj, (origins, directions, lengths)
+        _emit(scan.centres, self.lifted(lift_m, shift), self.order, scan.bits, scan.offsets, first, last,
+              shift, float(lift_m), pj, rays.origins, rays.directions, rays.lengths)
+        return n
+
+    def lifted(self, lift_m: float, shift: np.ndarray) -> np.ndarray:
+        """The points lifted ``lift_m`` along their normals, in the shifted frame (cached)."""
+        key = (float(lift_m), tuple(shift))
+        if self._lifted_key != key:
+            self._lifted = np.ascontiguousarray(self.points + lift_m * self.normals - shift)
+            self._lifted_key = key
+        return self._lifted
+
+    def pairs(self, camera: Camera, centres_m: np.ndarray, rotations: np.ndarray, lift_m: float = 0.0,
+              shift_m: np.ndarray | None = None):
+        """All at once: ``offsets`` (v+1,) the range of each viewpoint's pairs, ``points``
+        (int32, the caller's indices), and their occlusion rays as float32 (origins shifted by
+        ``shift_m``, unit directions, lengths)."""
+        scan = self.scan(camera, centres_m, rotations)
+        points, rays = np.empty(scan.total, np.int32), RayBuffer(scan.total)
+        self.emit(scan, 0, len(scan.centres), rays, points, lift_m, shift_m)
+        return scan.offsets, points, (rays.origins, rays.directions, rays.lengths)
+
+
+class RayBuffer:
+    """Room for ``size`` float32 rays (origins, unit directions, lengths), reusable."""
+
+    def __init__(self, size: int):
+        self.origins = np.empty((size, 3), np.float32)
+        self.directions = np.empty((size, 3), np.float32)
+        self.lengths = np.empty(size, np.float32)
+
+    def __len__(self) -> int:
+        return len(self.lengths)
+
+    def head(self, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return self.origins[:n], self.directions[:n], self.lengths[:n]
 
 
 def _with_incidence(blocks: np.ndarray, max_incidence_rad: float) -> np.ndarray:
-    """Block rows extended by cos, sin and value of phi = cone half-angle + max incidence."""
+    """Block rows as ``_block_out`` reads them: phi = cone half-angle + max incidence."""
     phi = np.minimum(blocks[:, 7] + max_incidence_rad, math.pi)
-    return np.ascontiguousarray(np.column_stack([blocks[:, :7], np.cos(phi), np.sin(phi), phi]))
+    slack = math.cos(max_incidence_rad) - 2.0 * np.sin(blocks[:, 7] / 2.0)
+    return np.ascontiguousarray(np.column_stack([blocks[:, :7], np.cos(phi), np.sin(phi), phi,
+                                                 blocks[:, 8], slack]))
 
 
-def _block_bounds(points: np.ndarray, normals: np.ndarray) -> np.ndarray:
-    """(b, 8): sphere centre (3), radius, normal-cone axis (3), cone half-angle (rad)."""
-    n_blocks = -(-len(points) // BLOCK)
-    pad = n_blocks * BLOCK - len(points)
-    p = np.concatenate([points, np.repeat(points[-1:], pad, axis=0)]).reshape(n_blocks, BLOCK, 3)
-    n = np.concatenate([normals, np.repeat(normals[-1:], pad, axis=0)]).reshape(n_blocks, BLOCK, 3)
+def _block_bounds(points: np.ndarray, normals: np.ndarray, size: int) -> np.ndarray:
+    """(b, 9) for each run of ``size`` points: sphere centre (3), radius, normal-cone axis (3),
+    cone half-angle (rad), lowest p . axis over its points."""
+    n_blocks = -(-len(points) // size)
+    pad = n_blocks * size - len(points)
+    p = np.concatenate([points, np.repeat(points[-1:], pad, axis=0)]).reshape(n_blocks, size, 3)
+    n = np.concatenate([normals, np.repeat(normals[-1:], pad, axis=0)]).reshape(n_blocks, size, 3)
     centre = (p.min(axis=1) + p.max(axis=1)) / 2.0
     radius = np.sqrt(((p - centre[:, None]) ** 2).sum(axis=2).max(axis=1)) + 1e-9
     axis = n.sum(axis=1)
@@ -165,7 +263,8 @@ def _block_bounds(points: np.ndarray, normals: np.ndarray) -> np.ndarray:
     axis = np.where(degenerate[:, None], np.array([0.0, 0.0, 1.0]), axis / np.maximum(norm, 1e-12))
     half = np.arccos(np.clip(np.einsum("bkj,bj->bk", n, axis), -1.0, 1.0)).max(axis=1)
     half = np.where(degenerate, math.pi, half) + 1e-9
-    return np.column_stack([centre, radius, axis, half])
+    lowest = np.einsum("bkj,bj->bk", p, axis).min(axis=1)
+    return np.column_stack([centre, radius, axis, half, lowest])
 
 
 def _camera_arrays(camera: Camera) -> tuple[np.ndarray, np.ndarray]:
@@ -202,9 +301,3 @@ def _morton(points: np.ndarray) -> np.ndarray:
             code |= ((cells[:, axis] >> np.uint64(bit)) & np.uint64(1)) << np.uint64(3 * bit + axis)
     return code
 
-
-@numba.njit(cache=True, parallel=True)
-def sort_rows(indptr: np.ndarray, indices: np.ndarray) -> None:
-    """Sort each CSR row's column indices in place."""
-    for row in numba.prange(len(indptr) - 1):
-        indices[indptr[row]:indptr[row + 1]].sort()

@@ -32,9 +32,13 @@ class Occluders:
         return (origins.astype(np.float32), directions.astype(np.float32),
                 np.maximum(length - lift, 0.0).astype(np.float32))
 
+    def hits(self, origins: np.ndarray, directions: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+        """(k,) int32, Embree's answer per ray: -1 when nothing lies between its origin and end."""
+        if len(origins) == 0:
+            return np.zeros(0, np.int32)
+        return self.scene.run(np.ascontiguousarray(origins), np.ascontiguousarray(directions),
+                              dists=np.ascontiguousarray(lengths), query="OCCLUDED")
+
     def blocked(self, origins: np.ndarray, directions: np.ndarray, lengths: np.ndarray) -> np.ndarray:
         """(k,) bool: something lies between each origin and the end of its ray."""
-        if len(origins) == 0:
-            return np.zeros(0, bool)
-        return self.scene.run(np.ascontiguousarray(origins), np.ascontiguousarray(directions),
-                              dists=np.ascontiguousarray(lengths), query="OCCLUDED") != -1
+        return self.hits(origins, directions, lengths) != -1

@@ -17,10 +17,12 @@ from vcpp.options import Options
 from vcpp.stages import StageBase, StageContext
 
 from vcpp_pinhole.frustum import frustum_pairs
-from vcpp_pinhole.frustum_jit import PointBlocks, sort_rows
+from vcpp_pinhole.csr_jit import clear_csr
+from vcpp_pinhole.frustum_jit import PointBlocks, RayBuffer
 from vcpp_pinhole.occlusion import Occluders
 
 SHRINK = 0.02  # vertices are pulled this far toward the centroid so shared edges do not self-occlude
+RAY_BATCH = 32_768  # occlusion rays per Embree call: ~0.9 MB of rays, reused while still in cache
 
 
 class PinholeVisibility(StageBase):
@@ -42,59 +44,80 @@ class PinholeVisibility(StageBase):
             if self.chunk_pairs < 1000:
                 raise ValueError(f"chunk_pairs must be >= 1000, got {self.chunk_pairs}")
 
+    def __init__(self, options: Options | None = None) -> None:
+        super().__init__(options)
+        self._rays: RayBuffer | None = None  # kept between calls (the sampler's rounds)
+        self._prepared_for: tuple | None = None
+
     def compute(self, scene: Scene, patches: Patches, camera: Camera, viewpoints: Viewpoints,
                 ctx: StageContext) -> sp.csr_matrix:
-        points, owner = self._test_points(patches)
-        blocks = PointBlocks(points, patches.normals[owner]) if self.options.backend == "jit" else None
-        occluders = Occluders(occluder_mesh(scene, patches)) if self.options.occlusion else None
+        points, owner, blocks, occluders = self._prepared(scene, patches)
         step = max(1, self.options.chunk_pairs // max(1, len(points)))
         if blocks is not None:  # the kernel's memory grows with the pairs found, not those tested
             step = max(step, 20_000)
-        rows, cols = [], []
+        need = 1 if self.options.test == "centre" else 3
+        parts = []
         with ctx.progress.bar(len(viewpoints), "visibility") as bar:
             for start in range(0, len(viewpoints), step):
                 stop = min(start + step, len(viewpoints))
-                r, c = self._chunk(camera, viewpoints, start, stop, points, owner, patches, occluders, blocks)
-                rows.append(r)
-                cols.append(c)
+                centres, rotations = viewpoints.positions_m[start:stop], viewpoints.rotations[start:stop]
+                if blocks is not None:
+                    offsets, pj, hits = self._cast_jit(camera, centres, rotations, blocks, occluders)
+                else:
+                    offsets, pj, hits = self._cast_numpy(camera, centres, rotations, points, owner, patches,
+                                                         occluders)
+                indptr, indices = clear_csr(offsets, pj, hits, owner, len(patches), need)
+                parts.append(sp.csr_matrix((np.ones(len(indices), bool), indices, indptr),
+                                           shape=(stop - start, len(patches))))
                 bar.update(stop - start)
-        return self._assemble(rows, cols, len(viewpoints), len(patches), owner)
+        if not parts:
+            return sp.csr_matrix((0, len(patches)), dtype=bool)
+        matrix = parts[0] if len(parts) == 1 else sp.vstack(parts, format="csr")
+        matrix.has_sorted_indices = True  # clear_csr emits each row's patches ascending, once
+        return matrix
+
+    def _prepared(self, scene: Scene, patches: Patches):
+        """Test points, their owners, culling blocks and the occluders' Embree scene, built once
+        per (scene, patches): the sampler's later rounds call again with the same ones."""
+        if self._prepared_for is None or self._prepared_for[0] is not scene or self._prepared_for[1] is not patches:
+            points, owner = self._test_points(patches)
+            blocks = PointBlocks(points, patches.normals[owner]) if self.options.backend == "jit" else None
+            occluders = Occluders(occluder_mesh(scene, patches)) if self.options.occlusion else None
+            self._prepared_for = (scene, patches, (points, owner, blocks, occluders))
+        return self._prepared_for[2]
 
     def _test_points(self, patches: Patches) -> tuple[np.ndarray, np.ndarray]:
         if self.options.test == "centre":
-            return patches.centers_m, np.arange(len(patches))
+            return patches.centers_m, np.arange(len(patches), dtype=np.int32)
         tri, centre = patches.triangles_m, patches.centers_m[:, None, :]
         points = (tri + SHRINK * (centre - tri)).reshape(-1, 3)
-        return points, np.repeat(np.arange(len(patches)), 3)
+        return points, np.repeat(np.arange(len(patches), dtype=np.int32), 3)
 
-    def _chunk(self, camera, viewpoints, start, stop, points, owner, patches, occluders, blocks):
-        centres, rotations = viewpoints.positions_m[start:stop], viewpoints.rotations[start:stop]
-        if blocks is not None:
-            lift, shift = (occluders.lift_m, occluders.shift) if occluders is not None else (0.0, None)
-            vi, pj, rays = blocks.pairs(camera, centres, rotations, lift, shift)
-            if occluders is not None and len(vi):
-                clear = ~occluders.blocked(*rays)
-                vi, pj = vi[clear], pj[clear]
-            return vi + start, pj
+    def _cast_jit(self, camera, centres, rotations, blocks: PointBlocks, occluders: Occluders | None):
+        """Compiled tests, then the occlusion rays in cache-sized batches through one reused
+        buffer: (offsets per viewpoint, test point of each pair, Embree's answer per pair)."""
+        scan = blocks.scan(camera, centres, rotations)
+        pj = np.empty(scan.total, np.int32)
+        hits = np.full(scan.total, -1, np.int32)
+        lift, shift = (occluders.lift_m, occluders.shift) if occluders is not None else (0.0, None)
+        widest = int(np.diff(scan.offsets).max(initial=0))
+        if self._rays is None or len(self._rays) < widest:
+            self._rays = RayBuffer(max(RAY_BATCH, widest))
+        for first, last in scan.batches(RAY_BATCH):
+            k = int(scan.offsets[first])
+            n = blocks.emit(scan, first, last, self._rays, pj[k:], lift, shift)
+            if occluders is not None and n:
+                hits[k:k + n] = occluders.hits(*self._rays.head(n))
+        return scan.offsets, pj, hits
+
+    def _cast_numpy(self, camera, centres, rotations, points, owner, patches, occluders: Occluders | None):
+        """The same with plain numpy tests and one Embree call (the reference backend)."""
         vi, pj = frustum_pairs(camera, centres, rotations, points, patches.normals, owner)
-        if occluders is not None and len(vi):
-            rays = occluders.rays(points[pj], patches.normals[owner[pj]], centres[vi])
-            clear = ~occluders.blocked(*rays)
-            vi, pj = vi[clear], pj[clear]
-        return vi + start, pj
-
-    def _assemble(self, rows, cols, n_view: int, n_patch: int, owner: np.ndarray) -> sp.csr_matrix:
-        r = np.concatenate(rows) if rows else np.zeros(0, np.int64)
-        c = owner[np.concatenate(cols)] if cols else np.zeros(0, np.int64)
-        if self.options.test == "centre":  # one point per patch: rows arrive sorted, no duplicates
-            indptr = np.concatenate([[0], np.cumsum(np.bincount(r, minlength=n_view))])
-            c = np.ascontiguousarray(c, np.int64)
-            sort_rows(indptr, c)
-            matrix = sp.csr_matrix((np.ones(len(c), bool), c, indptr), shape=(n_view, n_patch))
-            matrix.has_sorted_indices = True
-            return matrix
-        per_point = sp.csr_matrix((np.ones(len(r), np.int32), (r, c)), shape=(n_view, n_patch))
-        return sp.csr_matrix(per_point >= 3, dtype=bool)
+        offsets = np.concatenate([[0], np.cumsum(np.bincount(vi, minlength=len(centres)))])
+        hits = np.full(len(pj), -1, np.int32)
+        if occluders is not None:
+            hits = occluders.hits(*occluders.rays(points[pj], patches.normals[owner[pj]], centres[vi]))
+        return offsets, pj.astype(np.int32), hits
 
 
 def occluder_mesh(scene: Scene, patches: Patches) -> trimesh.Trimesh:

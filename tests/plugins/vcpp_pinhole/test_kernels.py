@@ -1,0 +1,107 @@
+"""The compiled pieces of the pinhole model against plain references: culling, emission, CSR."""
+
+import math
+
+import numpy as np
+import pytest
+import trimesh
+
+from vcpp.model.camera import Camera
+from vcpp.model.patches import Patches
+from vcpp.model.scene import Scene
+from vcpp.model.viewpoints import Viewpoints
+from vcpp.testing import context, instantiate
+from vcpp_pinhole.csr_jit import clear_csr
+from vcpp_pinhole.frustum import frustum_pairs
+from vcpp_pinhole.frustum_jit import PointBlocks, RayBuffer
+from vcpp_pinhole.pinhole import PinholeVisibility
+
+
+def _sphere_points(rng, n):
+    """Points on a bumpy sphere with outward normals: blocks with wide normal cones."""
+    mesh = trimesh.creation.icosphere(subdivisions=4, radius=10.0)
+    mesh.vertices += rng.normal(0.0, 0.3, mesh.vertices.shape)
+    idx = rng.choice(len(mesh.faces), n, replace=False)
+    return mesh.triangles_center[idx], mesh.face_normals[idx]
+
+
+@pytest.mark.parametrize("incidence_deg", [45.0, 80.0, 90.0])
+def test_culled_scan_finds_exactly_the_brute_force_pairs(incidence_deg):
+    rng = np.random.default_rng(7)
+    points, normals = _sphere_points(rng, 3000)
+    camera = Camera.from_fov(width_px=640, height_px=480, hfov_deg=70.0, depth_min_m=2.0, depth_max_m=25.0,
+                             max_incidence_rad=math.radians(incidence_deg))
+    eyes = rng.normal(size=(300, 3))
+    eyes *= rng.uniform(11.0, 40.0, (300, 1)) / np.linalg.norm(eyes, axis=1, keepdims=True)
+    vps = Viewpoints.looking(eyes, rng.normal(0.0, 4.0, (300, 3)) - eyes)
+    blocks = PointBlocks(points, normals)
+    offsets, found, _ = blocks.pairs(camera, vps.positions_m, vps.rotations)
+    vi, pj = frustum_pairs(camera, vps.positions_m, vps.rotations, points, normals, np.arange(len(points)))
+    assert len(vi) > 1000  # the cameras do see a good part of the sphere
+    got = {(i, int(p)) for i in range(len(vps)) for p in found[offsets[i]:offsets[i + 1]]}
+    assert got == set(zip(vi.tolist(), pj.tolist()))
+
+
+def test_emitted_rays_run_from_the_lifted_point_to_short_of_the_camera():
+    rng = np.random.default_rng(3)
+    points, normals = _sphere_points(rng, 500)
+    camera = Camera.from_fov(width_px=640, height_px=480, hfov_deg=90.0, depth_min_m=0.5, depth_max_m=60.0,
+                             max_incidence_rad=math.radians(89.0))
+    vps = Viewpoints.looking(np.array([[30.0, 0.0, 0.0], [0.0, 25.0, 5.0]]), -np.array([[30.0, 0.0, 0.0], [0.0, 25.0, 5.0]]))
+    blocks, shift, lift = PointBlocks(points, normals), np.array([-10.0, -10.0, -10.0]), 0.01
+    scan = blocks.scan(camera, vps.positions_m, vps.rotations)
+    rays, pj = RayBuffer(scan.total), np.empty(scan.total, np.int32)
+    assert blocks.emit(scan, 0, len(vps), rays, pj, lift, shift) == scan.total > 0
+    cam_of = np.repeat(np.arange(len(vps)), np.diff(scan.offsets))
+    start = points[pj] + lift * normals[pj] - shift
+    assert np.allclose(rays.origins, start, atol=1e-4)
+    end = rays.origins + rays.directions * (rays.lengths + lift)[:, None]
+    assert np.allclose(end, vps.positions_m[cam_of] - shift, atol=1e-3)
+    assert np.allclose(np.linalg.norm(rays.directions, axis=1), 1.0, atol=1e-6)
+
+
+def test_clear_csr_sorts_rows_and_keeps_whole_patches():
+    owner = np.array([0, 0, 0, 1, 1, 1, 2, 2, 2], np.int32)  # three test points per patch
+    # viewpoint 0 sees all of patch 2 and two points of patch 0; viewpoint 1 nothing;
+    # viewpoint 2 all of patches 1 and 0, listed out of order
+    points = np.array([8, 0, 6, 7, 1, 4, 0, 5, 1, 3, 2], np.int32)
+    offsets = np.array([0, 5, 5, 11])
+    hits = np.full(len(points), -1, np.int32)
+    indptr, indices = clear_csr(offsets, points, hits, owner, 3, 3)
+    assert indptr.tolist() == [0, 1, 1, 3] and indices.tolist() == [2, 0, 1]
+    hits[5] = 0  # point 4 of patch 1 is occluded from viewpoint 2 -> patch 1 no longer whole
+    indptr, indices = clear_csr(offsets, points, hits, owner, 3, 3)
+    assert indptr.tolist() == [0, 1, 1, 2] and indices.tolist() == [2, 0]
+
+
+def test_clear_csr_one_point_per_patch_matches_scipy():
+    import scipy.sparse as sp
+
+    rng = np.random.default_rng(0)
+    counts = rng.integers(0, 40, 50)
+    offsets = np.concatenate([[0], np.cumsum(counts)])
+    points = np.concatenate([rng.choice(200, c, replace=False) for c in counts]).astype(np.int32)
+    hits = np.where(rng.random(len(points)) < 0.3, 0, -1).astype(np.int32)
+    indptr, indices = clear_csr(offsets, points, hits, np.arange(200, dtype=np.int32), 200, 1)
+    rows = np.repeat(np.arange(50), counts)
+    keep = hits == -1
+    ref = sp.csr_matrix((np.ones(keep.sum(), bool), (rows[keep], points[keep])), shape=(50, 200))
+    ref.sort_indices()
+    assert np.array_equal(indptr, ref.indptr) and np.array_equal(indices, ref.indices)
+
+
+def test_a_model_called_again_with_other_patches_does_not_reuse_the_old_ones():
+    model = instantiate(PinholeVisibility)
+    camera = Camera.from_fov(width_px=800, height_px=600, hfov_deg=60.0, depth_min_m=1.0, depth_max_m=20.0,
+                             max_incidence_rad=math.radians(75.0))
+    vps = Viewpoints.looking(np.array([[5.0, 0.0, 0.0]]), np.array([[-1.0, 0.0, 0.0]]))
+
+    def one(tri):
+        n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+        patches = Patches(triangles_m=tri, normals=n / np.linalg.norm(n, axis=1, keepdims=True),
+                          part=np.zeros(len(tri), int))
+        scene = Scene(targets=(trimesh.Trimesh(tri[0], [[0, 1, 2]], process=False),), obstacles=(), ground_z_m=None)
+        return bool(model.compute(scene, patches, camera, vps, context()).toarray()[0, 0])
+
+    facing = np.array([[[0.0, -0.05, -0.05], [0.0, 0.1, 0.0], [0.0, -0.05, 0.05]]])
+    assert one(facing) and not one(facing[:, ::-1]) and one(facing)  # the reversed patch faces away

@@ -248,23 +248,29 @@ def _with_incidence(blocks: np.ndarray, max_incidence_rad: float) -> np.ndarray:
                                                  blocks[:, 8], slack]))
 
 
+@numba.njit(cache=True)
 def _block_bounds(points: np.ndarray, normals: np.ndarray, size: int) -> np.ndarray:
     """(b, 9) for each run of ``size`` points: sphere centre (3), radius, normal-cone axis (3),
     cone half-angle (rad), lowest p . axis over its points."""
     n_blocks = -(-len(points) // size)
-    pad = n_blocks * size - len(points)
-    p = np.concatenate([points, np.repeat(points[-1:], pad, axis=0)]).reshape(n_blocks, size, 3)
-    n = np.concatenate([normals, np.repeat(normals[-1:], pad, axis=0)]).reshape(n_blocks, size, 3)
-    centre = (p.min(axis=1) + p.max(axis=1)) / 2.0
-    radius = np.sqrt(((p - centre[:, None]) ** 2).sum(axis=2).max(axis=1)) + 1e-9
-    axis = n.sum(axis=1)
-    norm = np.linalg.norm(axis, axis=1, keepdims=True)
-    degenerate = norm[:, 0] < 1e-9
-    axis = np.where(degenerate[:, None], np.array([0.0, 0.0, 1.0]), axis / np.maximum(norm, 1e-12))
-    half = np.arccos(np.clip(np.einsum("bkj,bj->bk", n, axis), -1.0, 1.0)).max(axis=1)
-    half = np.where(degenerate, math.pi, half) + 1e-9
-    lowest = np.einsum("bkj,bj->bk", p, axis).min(axis=1)
-    return np.column_stack([centre, radius, axis, half, lowest])
+    out = np.empty((n_blocks, 9))
+    for b in range(n_blocks):
+        p, n = points[b * size:(b + 1) * size], normals[b * size:(b + 1) * size]
+        for a in range(3):
+            out[b, a] = 0.5 * (p[:, a].min() + p[:, a].max())
+            out[b, 4 + a] = n[:, a].sum()
+        out[b, 3] = math.sqrt(((p - out[b, :3]) ** 2).sum(axis=1).max()) + 1e-9
+        norm = math.sqrt((out[b, 4:7] ** 2).sum())
+        if norm < 1e-9:  # normals cancel out: any direction
+            out[b, 4:7] = (0.0, 0.0, 1.0)
+            out[b, 7] = math.pi
+        else:
+            out[b, 4:7] /= norm
+            cosines = n @ out[b, 4:7]
+            out[b, 7] = math.acos(min(1.0, max(-1.0, cosines.min())))
+        out[b, 7] += 1e-9
+        out[b, 8] = (p @ out[b, 4:7]).min()
+    return out
 
 
 def _camera_arrays(camera: Camera) -> tuple[np.ndarray, np.ndarray]:
@@ -291,13 +297,16 @@ def _normal_bin(normals: np.ndarray) -> np.ndarray:
     return (face * 16 + cell[:, 0] * 4 + cell[:, 1]).astype(np.uint64)
 
 
+@numba.njit(cache=True)
 def _morton(points: np.ndarray) -> np.ndarray:
     """Interleaved bits of the 10-bit grid coordinates of each point in the points' bounds."""
-    lo, hi = points.min(axis=0), points.max(axis=0)
-    cells = ((points - lo) / np.maximum(hi - lo, 1e-12) * 1023).astype(np.uint64)
-    code = np.zeros(len(cells), np.uint64)
-    for bit in range(10):
+    lo = np.array([points[:, a].min() for a in range(3)])
+    span = np.array([max(points[:, a].max() - lo[a], 1e-12) for a in range(3)])
+    code = np.zeros(len(points), np.uint64)
+    for i in range(len(points)):
         for axis in range(3):
-            code |= ((cells[:, axis] >> np.uint64(bit)) & np.uint64(1)) << np.uint64(3 * bit + axis)
+            cell = np.uint64((points[i, axis] - lo[axis]) / span[axis] * 1023)
+            for bit in range(10):
+                code[i] |= ((cell >> np.uint64(bit)) & np.uint64(1)) << np.uint64(3 * bit + axis)
     return code
 

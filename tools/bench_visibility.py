@@ -1,8 +1,9 @@
 """Benchmark: the pinhole visibility stage at ~2,500 patches x 3,000 candidates vs bare Embree.
 
-Runs the whole stage (frustum, depth, incidence tests and occlusion rays) several times, then casts
-exactly the same occlusion rays straight into Embree, in the same process, and reports medians and
-their ratio.  Usage: python tools/bench_visibility.py [--repeats 5]
+Runs the whole stage (frustum, depth, incidence tests and occlusion rays) several times, as a first
+call (a fresh model instance, which builds the occluders' Embree scene) and as a later round (the
+sampler's rounds reuse it), interleaved with casting exactly the same occlusion rays straight into
+Embree in the same process, and reports medians and their ratios.  Usage: python tools/bench_visibility.py [--repeats 5]
 """
 
 from __future__ import annotations
@@ -66,15 +67,15 @@ def all_pair_rays(occ, patches, cands):
     return occ.rays(points, normals, eyes)
 
 
-def median_time(fn, repeats: int) -> tuple[float, float]:
-    """Median wall and CPU seconds (CPU time is steadier on a shared machine)."""
-    wall, cpu = [], []
-    for _ in range(repeats):
-        w, c = time.perf_counter(), time.process_time()
-        fn()
-        wall.append(time.perf_counter() - w)
-        cpu.append(time.process_time() - c)
-    return statistics.median(wall), statistics.median(cpu)
+def timed(fn) -> tuple[float, float]:
+    """Wall and CPU seconds of one call (CPU time is steadier on a shared machine)."""
+    w, c = time.perf_counter(), time.process_time()
+    fn()
+    return time.perf_counter() - w, time.process_time() - c
+
+
+def medians(samples: list[tuple[float, float]]) -> tuple[float, float]:
+    return statistics.median(s[0] for s in samples), statistics.median(s[1] for s in samples)
 
 
 def main() -> None:
@@ -92,21 +93,29 @@ def main() -> None:
     n_rays = len(rays[0])
     print(f"patches {len(patches)}, candidates {len(cands)}, pairs {len(patches) * len(cands):,}, "
           f"rays {n_rays:,}, visible pairs {vis.nnz:,}; first call {first:.2f} s")
+    cls = plugins.visibility_models.get("pinhole")
     for threads in sorted({1, numba.config.NUMBA_NUM_THREADS}):
         numba.set_num_threads(threads)
-        stage = median_time(lambda: model.compute(scene, patches, camera, cands, ctx), args.repeats)
-        embree = median_time(lambda: occ.blocked(*rays), args.repeats)
+        # side by side, interleaved: a later round (the instance keeps the occluders' Embree scene
+        # and the culling blocks), a first call (a fresh instance builds them), bare Embree
+        warm, cold, embree = [], [], []
+        for _ in range(args.repeats):
+            warm.append(timed(lambda: model.compute(scene, patches, camera, cands, ctx)))
+            cold.append(timed(lambda: instantiate(cls).compute(scene, patches, camera, cands, ctx)))
+            embree.append(timed(lambda: occ.blocked(*rays)))
+        warm, cold, embree = (medians(x) for x in (warm, cold, embree))
         if threads == 1:
             brute = all_pair_rays(occ, patches, cands)
-            brute_s = median_time(lambda: occ.blocked(*brute), max(1, args.repeats // 2))
+            brute_s = medians([timed(lambda: occ.blocked(*brute)) for _ in range(max(1, args.repeats // 2))])
             print(f"brute force, bare Embree on one ray per pair ({len(brute[0]):,} rays): wall "
-                  f"{brute_s[0]:.3f} s, cpu {brute_s[1]:.3f} s; the whole stage is "
-                  f"{brute_s[0] / stage[0]:.1f}x faster")
-        print(f"[{threads} thread(s)] stage: wall {stage[0]:.3f} s, cpu {stage[1]:.3f} s "
-              f"({n_rays / stage[0] / 1e6:.2f} M rays/s incl. frustum tests) | bare Embree, same rays: "
-              f"wall {embree[0]:.3f} s, cpu {embree[1]:.3f} s ({n_rays / embree[0] / 1e6:.2f} M rays/s) | "
-              f"ratio wall {stage[0] / embree[0]:.2f}, cpu {stage[1] / embree[1]:.2f}")
-
+                  f"{brute_s[0]:.3f} s, cpu {brute_s[1]:.3f} s; the stage's first call is "
+                  f"{brute_s[0] / cold[0]:.1f}x faster")
+        print(f"[{threads} thread(s)] bare Embree, same {n_rays:,} rays: wall {embree[0] * 1e3:.1f} ms, "
+              f"cpu {embree[1] * 1e3:.1f} ms ({n_rays / embree[0] / 1e6:.1f} M rays/s)")
+        for label, t in (("first call (builds occluders)", cold), ("later round (reuses them)", warm)):
+            print(f"    stage, {label}: wall {t[0] * 1e3:.1f} ms, cpu {t[1] * 1e3:.1f} ms "
+                  f"({n_rays / t[0] / 1e6:.2f} M rays/s incl. frustum tests) | ratio to bare Embree: "
+                  f"wall {t[0] / embree[0]:.2f}, cpu {t[1] / embree[1]:.2f}")
 
 if __name__ == "__main__":
     main()

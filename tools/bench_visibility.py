@@ -47,9 +47,9 @@ def same_rays(model, scene, patches, camera, cands):
     """The occlusion rays the stage casts, gathered chunk by chunk exactly as it does."""
     from vcpp_pinhole.frustum_jit import PointBlocks
     from vcpp_pinhole.occlusion import Occluders
-    from vcpp_pinhole.pinhole import occluder_mesh
+    from vcpp_pinhole.pinhole import occluder_triangles
 
-    occ = Occluders(occluder_mesh(scene, patches))
+    occ = Occluders(occluder_triangles(scene, patches))
     points, owner = model._test_points(patches)
     blocks = PointBlocks(points, patches.normals[owner])
     step = max(1, model.options.chunk_pairs // len(points))

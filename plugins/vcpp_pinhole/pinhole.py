@@ -7,7 +7,6 @@ from typing import ClassVar, Literal
 
 import numpy as np
 import scipy.sparse as sp
-import trimesh
 
 from vcpp.model.camera import Camera
 from vcpp.model.patches import Patches
@@ -82,7 +81,7 @@ class PinholeVisibility(StageBase):
         if self._prepared_for is None or self._prepared_for[0] is not scene or self._prepared_for[1] is not patches:
             points, owner = self._test_points(patches)
             blocks = PointBlocks(points, patches.normals[owner]) if self.options.backend == "jit" else None
-            occluders = Occluders(occluder_mesh(scene, patches)) if self.options.occlusion else None
+            occluders = Occluders(occluder_triangles(scene, patches)) if self.options.occlusion else None
             self._prepared_for = (scene, patches, (points, owner, blocks, occluders))
         return self._prepared_for[2]
 
@@ -120,13 +119,12 @@ class PinholeVisibility(StageBase):
         return offsets, pj.astype(np.int32), hits
 
 
-def occluder_mesh(scene: Scene, patches: Patches) -> trimesh.Trimesh:
-    """What blocks sight: the target as its patches describe it (so a patch never hides behind
-    the original, slightly different surface), the obstacles and the ground."""
+def occluder_triangles(scene: Scene, patches: Patches) -> np.ndarray:
+    """(t, 3, 3): what blocks sight: the target as its patches describe it (so a patch never
+    hides behind the original, slightly different surface), the obstacles and the ground."""
     parts = [patches.triangles_m.reshape(-1, 3, 3)]
     parts += [m.triangles for m in scene.obstacles]
     ground = scene.ground_mesh()
     if ground is not None:
         parts.append(ground.triangles)
-    triangles = np.concatenate(parts)
-    return trimesh.Trimesh(triangles.reshape(-1, 3), np.arange(3 * len(triangles)).reshape(-1, 3), process=False)
+    return np.concatenate(parts)

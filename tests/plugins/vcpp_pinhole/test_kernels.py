@@ -105,3 +105,15 @@ def test_a_model_called_again_with_other_patches_does_not_reuse_the_old_ones():
 
     facing = np.array([[[0.0, -0.05, -0.05], [0.0, 0.1, 0.0], [0.0, -0.05, 0.05]]])
     assert one(facing) and not one(facing[:, ::-1]) and one(facing)  # the reversed patch faces away
+
+
+def test_occluder_corners_are_shared_exactly():
+    from vcpp_pinhole.occlusion import shared_vertices
+
+    box = trimesh.creation.box(extents=[2.0, 3.0, 4.0])
+    corners = box.triangles.reshape(-1, 3)
+    nearly = corners.copy()
+    nearly[0, 0] = np.nextafter(nearly[0, 0], 10.0)  # one ulp off: a different vertex
+    for given, expected in ((corners, 8), (nearly, 9)):
+        vertices, index = shared_vertices(given)
+        assert len(vertices) == expected and np.array_equal(vertices[index], given)

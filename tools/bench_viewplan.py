@@ -299,7 +299,8 @@ def sweep_tables(rows) -> list[str]:
     for (depth, count, label), by_sampler in groups.items():
         for sampler, group in by_sampler.items():
             lbs = [g["solvers"]["ilp"]["lb"] for g in group]
-            proved = sum(g["solvers"]["ilp"]["status"] == "optimal" for g in group)
+            proved = sum(g["solvers"]["ilp"]["lb"] is not None and g["solvers"]["ilp"]["n"] <= g["solvers"]["ilp"]["lb"]
+                         for g in group)  # also a capped requirement's cover of every coverable patch
             secs = " / ".join(f"{np.median(v):.1f}" for v in (
                 [g["sampler_s"] for g in group], [g["solvers"]["rkga"]["time_s"] for g in group],
                 [g["solvers"]["ilp"]["time_s"] for g in group]))
@@ -326,9 +327,9 @@ def _fewer(groups, other: str, solver: str, keys, met_only: bool) -> float | Non
 
 def percent_fewer(groups) -> list[str]:
     """Medial's % fewer viewpoints than dilation and than offset: per set (mean over the depth x
-    count cells), overall (mean over sets), and per candidate count."""
+    count cells), overall (mean over sets), and per (depth, count) point."""
     sets = list(dict.fromkeys(k[2] for k in groups))
-    counts = sorted({k[1] for k in groups})
+    points = sorted({k[:2] for k in groups})
     rows = [(label, [k for k in groups if k[2] == label], False) for label in sets]
     overall = lambda keys: float(np.mean([v for v in keys if v is not None])) if any(v is not None for v in keys) else None
     fmt = lambda v: "-" if v is None else f"{v:.1f}"
@@ -344,9 +345,9 @@ def percent_fewer(groups) -> list[str]:
         lines.append(f"| {title} | " + " | ".join(fmt(overall(
             [_fewer(groups, o, s, [k for k in groups if k[2] == label], met) for label in sets]))
             for o in ("dilation", "offset") for s in SWEEP_SOLVERS) + " |")
-    for count in counts:
-        lines.append(f"| all sets, {count} candidates | " + " | ".join(fmt(overall(
-            [_fewer(groups, o, s, [k for k in groups if k[2] == label and k[1] == count], False) for label in sets]))
+    for depth, count in points:
+        lines.append(f"| all sets, fod {depth} m, {count} candidates | " + " | ".join(fmt(overall(
+            [_fewer(groups, o, s, [k for k in groups if k == (depth, count, label)], False) for label in sets]))
             for o in ("dilation", "offset") for s in SWEEP_SOLVERS) + " |")
     return lines
 

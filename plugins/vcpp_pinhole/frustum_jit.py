@@ -87,11 +87,41 @@ def _block_out(cam, planes, c, r, blk):
     return cos_axis < blk[7] * cos_b - blk[8] * sin_b
 
 
-@numba.njit(cache=True, parallel=True)
-def _scan(cam, planes, centres, rotations, xyz, nrm, supers, blocks, bits):
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def _group_mask(cam, planes, c, r, bt, first, count):
+    """``_block_out`` for blocks first..first+count-1 at once, without branches (so the compiler
+    vectorises it): bit t set when block first+t may hold a passing point. bt: the block rows
+    transposed (one row per quantity)."""
+    mask = 0
+    for t in range(count):
+        b = first + t
+        dx, dy, dz = bt[0, b] - c[0], bt[1, b] - c[1], bt[2, b] - c[2]
+        rho = bt[3, b]
+        z = dx * r[0, 2] + dy * r[1, 2] + dz * r[2, 2]
+        x = dx * r[0, 0] + dy * r[1, 0] + dz * r[2, 0]
+        y = dx * r[0, 1] + dy * r[1, 1] + dz * r[2, 1]
+        out = (z + rho < cam[6]) | (z - rho > cam[7])
+        for k in range(4):
+            out |= planes[k, 0] * x + planes[k, 1] * y + planes[k, 2] * z < -rho
+        dist = math.sqrt(dx * dx + dy * dy + dz * dz)
+        lead = c[0] * bt[4, b] + c[1] * bt[5, b] + c[2] * bt[6, b] - bt[10, b]
+        slab_out = lead < bt[11, b] * dist - abs(bt[11, b]) * rho - 1e-9
+        sin_b = rho / dist
+        wide = (bt[9, b] >= 0.5 * math.pi) & (sin_b >= bt[8, b])
+        cos_b = math.sqrt(max(1.0 - sin_b * sin_b, 0.0))
+        cos_axis = -(dx * bt[4, b] + dy * bt[5, b] + dz * bt[6, b]) / dist
+        cone_out = (cos_axis < bt[7, b] * cos_b - bt[8, b] * sin_b) & (wide ^ True)
+        out |= (dist > rho) & (slab_out | cone_out)
+        mask |= np.uint32(out ^ True) << t
+    return mask
+
+
+@numba.njit(cache=True, parallel=True, error_model="numpy")
+def _scan(cam, planes, centres, rotations, xyz, nrm, supers, blocks_t, bits):
     """Pass 1: for each camera and block, a 16-bit mask of the points that pass; counts. Blocks
-    are culled SUPER at a time first, by the bounds of their group."""
+    are culled SUPER at a time first, by the bounds of their group, then together."""
     counts = np.zeros(len(centres), np.int64)
+    n_blocks = blocks_t.shape[1]
     for i in numba.prange(len(centres)):
         k = 0
         c, r = centres[i], rotations[i]
@@ -103,12 +133,15 @@ def _scan(cam, planes, centres, rotations, xyz, nrm, supers, blocks, bits):
         for s in range(len(supers)):
             if _block_out(cam, planes, c, r, supers[s]):
                 continue
-            for b in range(s * SUPER, min((s + 1) * SUPER, len(blocks))):
-                if _block_out(cam, planes, c, r, blocks[b]):
+            first = s * SUPER
+            count = min(SUPER, n_blocks - first)
+            near = _group_mask(cam, planes, c, r, blocks_t, first, count)
+            for t in range(count):
+                if not (near >> t) & 1:
                     continue
-                mask = _block_mask(cam, c, rows, xyz, nrm, b)
+                mask = _block_mask(cam, c, rows, xyz, nrm, first + t)
                 if mask:
-                    bits[i, b] = mask
+                    bits[i, first + t] = mask
                     k += _popcount(mask)
         counts[i] = k
     return counts
@@ -190,7 +223,7 @@ class PointBlocks:
         supers = _with_incidence(self.supers, camera.max_incidence_rad)
         blocks = _with_incidence(self.blocks, camera.max_incidence_rad)
         counts = _scan(cam, planes, centres, np.ascontiguousarray(rotations, float), self.xyz, self.nrm,
-                       supers, blocks, bits)
+                       supers, np.ascontiguousarray(blocks.T), bits)
         offsets = np.zeros(len(centres) + 1, np.int64)
         np.cumsum(counts, out=offsets[1:])
         return Scan(centres=centres, bits=bits, offsets=offsets)

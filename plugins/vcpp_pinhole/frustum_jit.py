@@ -10,12 +10,19 @@ without branches; cameras are spread over the cores.
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 
-import numba
-import numpy as np
+# Kernels here last milliseconds. With OpenMP's default (active) waiting, a thread that finishes
+# early spins while its partner shares a core with another process, and two threads took 4x as
+# long as one on a half-busy machine; passive waiting costs nothing measurable when idle. Read
+# by the OpenMP runtime numba loads at its first parallel launch (unless the user set it).
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
-from vcpp.model.camera import Camera
+import numba  # noqa: E402
+import numpy as np  # noqa: E402
+
+from vcpp.model.camera import Camera  # noqa: E402
 
 numba.config.THREADING_LAYER_PRIORITY = ["omp", "workqueue", "tbb"]
 BLOCK = 16  # points per culling block (one bit each in a uint16 mask)

@@ -154,15 +154,15 @@ def _scan(cam, planes, centres, rotations, xyz, nrm, supers, blocks_t, bits):
     return counts
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, nogil=True)
 def _emit(centres, lifted, order, bits, offsets, first, last, shift, lift, pj, origins, directions, lengths):
     """Pass 2, for cameras first..last-1: the passing points (from ``offsets[first]`` on, so a
     batch writes from 0) and their occlusion rays: from the point lifted off the surface
     (``lifted``, in the occluders' frame shifted by ``shift``) to the camera, as float32 for
     Embree: origin, unit direction, length short of the camera by ``lift``. Point indices are
-    the caller's."""
+    the caller's. Serial and without the GIL: batches run on the caller's threads."""
     base = offsets[first]
-    for i in numba.prange(first, last):
+    for i in range(first, last):
         k = offsets[i] - base
         c0, c1, c2 = centres[i, 0] - shift[0], centres[i, 1] - shift[1], centres[i, 2] - shift[2]
         for b in range(bits.shape[1]):

@@ -16,12 +16,13 @@ from vcpp.options import Options
 from vcpp.stages import StageBase, StageContext
 
 from vcpp_pinhole.frustum import frustum_pairs
+from vcpp_pinhole.casting import cast_batches, worker_count
 from vcpp_pinhole.csr_jit import clear_csr
 from vcpp_pinhole.frustum_jit import PointBlocks, RayBuffer
 from vcpp_pinhole.occlusion import Occluders
 
 SHRINK = 0.02  # vertices are pulled this far toward the centroid so shared edges do not self-occlude
-RAY_BATCH = 32_768  # occlusion rays per Embree call: ~0.9 MB of rays, reused while still in cache
+RAY_BATCH = 32768  # occlusion rays per Embree call: ~0.9 MB of rays, reused while still in cache
 
 
 class PinholeVisibility(StageBase):
@@ -45,7 +46,7 @@ class PinholeVisibility(StageBase):
 
     def __init__(self, options: Options | None = None) -> None:
         super().__init__(options)
-        self._rays: RayBuffer | None = None  # kept between calls (the sampler's rounds)
+        self._rays: list[RayBuffer] = []  # one per worker thread, kept between calls (the sampler's rounds)
         self._prepared_for: tuple | None = None
 
     def compute(self, scene: Scene, patches: Patches, camera: Camera, viewpoints: Viewpoints,
@@ -93,20 +94,15 @@ class PinholeVisibility(StageBase):
         return points, np.repeat(np.arange(len(patches), dtype=np.int32), 3)
 
     def _cast_jit(self, camera, centres, rotations, blocks: PointBlocks, occluders: Occluders | None):
-        """Compiled tests, then the occlusion rays in cache-sized batches through one reused
-        buffer: (offsets per viewpoint, test point of each pair, Embree's answer per pair)."""
+        """Compiled tests, then the occlusion rays in cache-sized batches on worker threads, each
+        through its own reused buffer: (offsets per viewpoint, test point of each pair, Embree's
+        answer per pair)."""
         scan = blocks.scan(camera, centres, rotations)
-        pj = np.empty(scan.total, np.int32)
-        hits = np.full(scan.total, -1, np.int32)
-        lift, shift = (occluders.lift_m, occluders.shift) if occluders is not None else (0.0, None)
-        widest = int(np.diff(scan.offsets).max(initial=0))
-        if self._rays is None or len(self._rays) < widest:
-            self._rays = RayBuffer(max(RAY_BATCH, widest))
-        for first, last in scan.batches(RAY_BATCH):
-            k = int(scan.offsets[first])
-            n = blocks.emit(scan, first, last, self._rays, pj[k:], lift, shift)
-            if occluders is not None and n:
-                hits[k:k + n] = occluders.hits(*self._rays.head(n))
+        size = max(RAY_BATCH, int(np.diff(scan.offsets).max(initial=0)))
+        workers = worker_count(scan, RAY_BATCH)
+        self._rays = [b for b in self._rays if len(b) >= size][:workers]
+        self._rays += [RayBuffer(size) for _ in range(workers - len(self._rays))]
+        pj, hits = cast_batches(scan, blocks, occluders, self._rays, RAY_BATCH)
         return scan.offsets, pj, hits
 
     def _cast_numpy(self, camera, centres, rotations, points, owner, patches, occluders: Occluders | None):

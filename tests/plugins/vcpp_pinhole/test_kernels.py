@@ -117,3 +117,22 @@ def test_occluder_corners_are_shared_exactly():
     for given, expected in ((corners, 8), (nearly, 9)):
         vertices, index = shared_vertices(given)
         assert len(vertices) == expected and np.array_equal(vertices[index], given)
+
+
+def test_casting_on_several_threads_gives_the_one_thread_answer(small):
+    import numba
+
+    from vcpp_pinhole import pinhole
+
+    args = (small.scene, small.patches, small.camera, small.candidates, context())
+    before, threads = pinhole.RAY_BATCH, numba.get_num_threads()
+    pinhole.RAY_BATCH = 64  # many small batches, so the workers interleave
+    try:
+        numba.set_num_threads(1)
+        one = instantiate(PinholeVisibility).compute(*args)
+        numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+        several = instantiate(PinholeVisibility).compute(*args)
+    finally:
+        pinhole.RAY_BATCH = before
+        numba.set_num_threads(threads)
+    assert one.nnz > 0 and (one != several).nnz == 0

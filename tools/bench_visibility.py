@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import math
 import statistics
+import threading
 import time
 
 import numba
@@ -67,6 +68,18 @@ def all_pair_rays(occ, patches, cands):
     return occ.rays(points, normals, eyes)
 
 
+def threaded_embree(occ, rays, threads: int) -> None:
+    """The rays in ``threads`` equal parts, cast at once (embreex releases the GIL)."""
+    edges = np.linspace(0, len(rays[0]), threads + 1).astype(int)
+    parts = [tuple(np.ascontiguousarray(r[a:b]) for r in rays) for a, b in zip(edges[:-1], edges[1:])]
+    workers = [threading.Thread(target=occ.blocked, args=part) for part in parts[1:]]
+    for w in workers:
+        w.start()
+    occ.blocked(*parts[0])
+    for w in workers:
+        w.join()
+
+
 def timed(fn) -> tuple[float, float]:
     """Wall and CPU seconds of one call (CPU time is steadier on a shared machine)."""
     w, c = time.perf_counter(), time.process_time()
@@ -116,6 +129,12 @@ def main() -> None:
             print(f"    stage, {label}: wall {t[0] * 1e3:.1f} ms, cpu {t[1] * 1e3:.1f} ms "
                   f"({n_rays / t[0] / 1e6:.2f} M rays/s incl. frustum tests) | ratio to bare Embree: "
                   f"wall {t[0] / embree[0]:.2f}, cpu {t[1] / embree[1]:.2f}")
+        if threads > 1:  # the stage casts on its threads too: the same rays split over them
+            split = medians([timed(lambda: threaded_embree(occ, rays, threads)) for _ in range(args.repeats)])
+            print(f"[{threads} thread(s)] bare Embree, same rays split over {threads} threads: wall "
+                  f"{split[0] * 1e3:.1f} ms; stage ratio to it: first call {cold[0] / split[0]:.2f}, "
+                  f"later round {warm[0] / split[0]:.2f}")
+
 
 if __name__ == "__main__":
     main()

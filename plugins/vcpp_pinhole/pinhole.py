@@ -29,7 +29,11 @@ class PinholeVisibility(StageBase):
     """A patch is seen when its test points (the centre, or all three vertices with
     ``test = "vertices"``) project into the image, lie within the depth range along the optical
     axis, face the camera within the maximum incidence angle, and have a clear line of sight
-    past targets, obstacles and ground."""
+    past targets, obstacles and ground.
+
+    An instance keeps the occluders' Embree scene, the culling blocks and its ray buffers for the
+    next call with the same scene and patches (the sampler's rounds); it casts on numba's thread
+    count itself, so one instance is not meant to be called from several threads at once."""
 
     name: ClassVar[str] = "pinhole"
 

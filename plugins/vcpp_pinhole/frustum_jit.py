@@ -60,45 +60,19 @@ def _popcount(mask):
     return n
 
 
-@numba.njit(cache=True, inline="always")
-def _block_out(cam, planes, c, r, blk):
-    """Can no point of the block pass? blk: sphere centre (3), radius, normal-cone axis (3),
-    cos and sin of (cone half-angle + maximum incidence), that angle, the lowest p . axis of its
-    points, and cos(maximum incidence) - 2 sin(half-angle / 2)."""
-    dx, dy, dz = blk[0] - c[0], blk[1] - c[1], blk[2] - c[2]
-    rho = blk[3]
-    z = dx * r[0, 2] + dy * r[1, 2] + dz * r[2, 2]
-    if z + rho < cam[6] or z - rho > cam[7]:
-        return True
-    x = dx * r[0, 0] + dy * r[1, 0] + dz * r[2, 0]
-    y = dx * r[0, 1] + dy * r[1, 1] + dz * r[2, 1]
-    for k in range(4):
-        if planes[k, 0] * x + planes[k, 1] * y + planes[k, 2] * z < -rho:
-            return True
-    dist = math.sqrt(dx * dx + dy * dy + dz * dz)
-    if dist <= rho:
-        return False
-    # facing slab: each point needs (c - p).n >= cos(beta)|c - p|, and (c - p).n is at most
-    # c.a - min(p.a) + 2 sin(half / 2)|c - p|, with |c - p| within dist -+ rho
-    lead = c[0] * blk[4] + c[1] * blk[5] + c[2] * blk[6] - blk[10]
-    k = blk[11]
-    if lead < k * (dist - rho if k >= 0.0 else dist + rho) - 1e-9:
-        return True
-    # cull when the angle between the cone axis and the direction to the camera exceeds
-    # phi + beta (phi = half-angle + max incidence, beta = asin(rho / dist)), without trig
-    sin_b = rho / dist
-    if blk[9] >= 0.5 * math.pi and sin_b >= blk[8]:
-        return False  # phi + beta reaches pi: every direction is within reach
-    cos_b = math.sqrt(1.0 - sin_b * sin_b)
-    cos_axis = -(dx * blk[4] + dy * blk[5] + dz * blk[6]) / dist
-    return cos_axis < blk[7] * cos_b - blk[8] * sin_b
-
-
 @numba.njit(cache=True, inline="always", error_model="numpy")
 def _group_mask(cam, planes, c, r, bt, first, count):
-    """``_block_out`` for blocks first..first+count-1 at once, without branches (so the compiler
-    vectorises it): bit t set when block first+t may hold a passing point. bt: the block rows
-    transposed (one row per quantity)."""
+    """Bit t set when block first+t may hold a passing point, tested without branches (so the
+    compiler vectorises it over a group). bt: the block rows transposed, one row per quantity:
+    sphere centre (3), radius, normal-cone axis (3), cos and sin of phi = cone half-angle +
+    maximum incidence, phi, the lowest p . axis of its points, cos(maximum incidence) -
+    2 sin(half-angle / 2).
+
+    A block is out when its sphere lies outside the depth slab or a side plane; or, seen from
+    outside the sphere, when no point can face the camera within the incidence limit: each
+    needs (c - p).n >= cos(beta)|c - p|, and (c - p).n is at most c.a - min(p.a) +
+    2 sin(half / 2)|c - p| with |c - p| within dist -+ rho (the facing slab); or the angle
+    between the cone axis and the direction to the camera exceeds phi + asin(rho / dist)."""
     mask = 0
     for t in range(count):
         b = first + t
@@ -124,7 +98,7 @@ def _group_mask(cam, planes, c, r, bt, first, count):
 
 
 @numba.njit(cache=True, parallel=True, error_model="numpy")
-def _scan(cam, planes, centres, rotations, xyz, nrm, supers, blocks_t, bits):
+def _scan(cam, planes, centres, rotations, xyz, nrm, supers_t, blocks_t, bits):
     """Pass 1: for each camera and block, a 16-bit mask of the points that pass; counts. Blocks
     are culled SUPER at a time first, by the bounds of their group, then together."""
     counts = np.zeros(len(centres), np.int64)
@@ -137,8 +111,8 @@ def _scan(cam, planes, centres, rotations, xyz, nrm, supers, blocks_t, bits):
             rows[0, a] = r[a, 2]
             rows[1, a] = cam[0] * r[a, 0] + cam[2] * r[a, 2]
             rows[2, a] = cam[1] * r[a, 1] + cam[3] * r[a, 2]
-        for s in range(len(supers)):
-            if _block_out(cam, planes, c, r, supers[s]):
+        for s in range(supers_t.shape[1]):
+            if not _group_mask(cam, planes, c, r, supers_t, s, 1):
                 continue
             first = s * SUPER
             count = min(SUPER, n_blocks - first)
@@ -230,7 +204,7 @@ class PointBlocks:
         supers = _with_incidence(self.supers, camera.max_incidence_rad)
         blocks = _with_incidence(self.blocks, camera.max_incidence_rad)
         counts = _scan(cam, planes, centres, np.ascontiguousarray(rotations, float), self.xyz, self.nrm,
-                       supers, np.ascontiguousarray(blocks.T), bits)
+                       np.ascontiguousarray(supers.T), np.ascontiguousarray(blocks.T), bits)
         offsets = np.zeros(len(centres) + 1, np.int64)
         np.cumsum(counts, out=offsets[1:])
         return Scan(centres=centres, bits=bits, offsets=offsets)
@@ -281,7 +255,7 @@ class RayBuffer:
 
 
 def _with_incidence(blocks: np.ndarray, max_incidence_rad: float) -> np.ndarray:
-    """Block rows as ``_block_out`` reads them: phi = cone half-angle + max incidence."""
+    """Block rows as ``_group_mask`` reads them: phi = cone half-angle + max incidence."""
     phi = np.minimum(blocks[:, 7] + max_incidence_rad, math.pi)
     slack = math.cos(max_incidence_rad) - 2.0 * np.sin(blocks[:, 7] / 2.0)
     return np.ascontiguousarray(np.column_stack([blocks[:, :7], np.cos(phi), np.sin(phi), phi,

@@ -42,13 +42,13 @@ def test_bad_mission_is_one_line_exit_2_no_output(tmp_path, capsys):
 
 def test_unknown_stage_lists_installed(tmp_path, capsys):
     code, io, out = plan(tmp_path, BOX.replace('name = "offset"', 'name = "ofset"'), capsys)
-    assert code == 2 and "sampler.name: no sampler named 'ofset' is installed (installed:" in io.err
+    assert code == 2 and "sampler.name: no sampler named 'ofset' is installed (did you mean 'offset'?) (installed:" in io.err
     assert not out.exists()
 
 
 def test_unknown_option_is_named(tmp_path, capsys):
     code, io, _ = plan(tmp_path, BOX.replace("clearance_m = 3.0", "clearence_m = 3.0"), capsys)
-    assert code == 2 and "platform: unknown key 'clearence_m'" in io.err
+    assert code == 2 and "platform: unknown key 'clearence_m' (did you mean 'clearance_m'?)" in io.err
 
 
 def test_missing_and_unreadable_meshes(tmp_path, capsys):

@@ -34,7 +34,7 @@ def test_duplicate_is_an_error():
 def test_unknown_lists_installed():
     reg = Registry("solver")
     reg.add(make("greedy"))
-    with pytest.raises(UnknownStageError, match=r"no solver named 'gredy' is installed \(installed: greedy\)"):
+    with pytest.raises(UnknownStageError, match=r"no solver named 'gredy' is installed \(did you mean 'greedy'\?\) \(installed: greedy\)"):
         reg.get("gredy")
 
 
@@ -43,3 +43,37 @@ def test_class_without_name_or_options():
         Registry("sampler").add(type("X", (), {}))
     with pytest.raises(PluginError, match="no nested Options"):
         Registry("sampler").add(type("X", (), {"name": "x"}))
+
+
+def test_lazy_entry_imports_on_first_use():
+    reg = Registry("sampler")
+    reg._as_plugin("json-plugin").lazy("lazy-offset", "tests_lazy_stage:Stage")
+    entry = reg.entry("lazy-offset")
+    assert not entry.loaded and "lazy-offset" in reg and reg.names() == ["lazy-offset"]
+    with pytest.raises(PluginError, match=r"sampler 'lazy-offset' of plugin 'json-plugin' could not be "
+                                          r"imported from tests_lazy_stage:Stage: ModuleNotFoundError"):
+        reg.get("lazy-offset")
+
+
+def test_lazy_entry_loads_the_named_class(monkeypatch):
+    import sys
+    import types
+
+    module = types.ModuleType("tests_lazy_stage")
+    module.Stage = make("alpha")
+    monkeypatch.setitem(sys.modules, "tests_lazy_stage", module)
+    reg = Registry("sampler")
+    reg.lazy("alpha", "tests_lazy_stage:Stage")
+    assert reg.get("alpha") is module.Stage and reg.entry("alpha").loaded
+    reg.lazy("beta", "tests_lazy_stage:Stage")  # the class says it is 'alpha'
+    with pytest.raises(PluginError, match="registered sampler 'beta' but tests_lazy_stage:Stage is named 'alpha'"):
+        reg.get("beta")
+
+
+def test_lazy_and_eager_names_share_one_namespace():
+    reg = Registry("solver")
+    reg._as_plugin("one").add(make("greedy"))
+    with pytest.raises(PluginError, match="registered twice"):
+        reg._as_plugin("two").lazy("greedy", "somewhere:Greedy")
+    with pytest.raises(PluginError, match="not of the form 'package.module:Class'"):
+        reg.lazy("other", "somewhere.Greedy")

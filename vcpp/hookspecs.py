@@ -2,7 +2,10 @@
 
 A plugin is a module reached through an entry point of the ``vcpp`` group. It implements any of
 these hooks with ``@vcpp.hookimpl``; each hook is called once per run with that kind's registry,
-and the plugin calls ``register.add(StageClass)`` for each stage it provides. A stage class has a
+and the plugin registers each stage it provides, preferably lazily by name and import path,
+``register.lazy("name", "package.module:StageClass")`` (imported only when a mission uses it, so
+``vcpp --help`` and ``vcpp plugins`` stay instant; keep the plugin's ``__init__`` free of heavy
+imports), or eagerly with ``register.add(StageClass)``. A stage class has a
 ``name`` ClassVar (what missions select), a nested frozen ``Options`` dataclass (deriving from
 ``vcpp.options.Options``; its fields are the mission table's keys) and the method of its kind,
 described by the Protocol in ``vcpp.stages``. Names are unique per kind across all plugins.
@@ -15,6 +18,10 @@ from typing import TYPE_CHECKING
 import pluggy
 
 hookspec = pluggy.HookspecMarker("vcpp")
+
+KINDS = ("targets", "patchers", "samplers", "visibility_models", "solvers", "platforms",
+         "exporters", "checkers", "commands")
+"""The stage kinds, one ``vcpp_register_KIND`` hook each."""
 
 if TYPE_CHECKING:
     from vcpp.registry import Registry

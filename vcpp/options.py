@@ -1,15 +1,23 @@
-"""Typed option tables: frozen dataclasses built from TOML tables, rejecting unknown keys."""
+"""Typed option tables: frozen dataclasses built from TOML tables, rejecting unknown keys.
+
+Document a field with a string literal right after it (an attribute docstring) or with
+``field(metadata={"help": "...", "unit": "..."})``; ``option_docs`` reads both for
+``vcpp stages KIND NAME``, and the unit defaults to the one the field's name ends with."""
 
 from __future__ import annotations
 
+import ast
 import collections.abc
 import dataclasses
+import inspect
 import math
+import textwrap
 import types
 import typing
 from typing import Any, Literal, Mapping, TypeVar, get_args, get_origin, get_type_hints
 
 from vcpp.errors import MissionError
+from vcpp.registry import did_you_mean
 
 O = TypeVar("O")
 
@@ -33,7 +41,8 @@ def parse_options(cls: type[O], table: Mapping[str, Any] | None, where: str) -> 
     unknown = sorted(set(table) - set(fields))
     if unknown:
         known = ", ".join(sorted(fields)) or "none"
-        raise MissionError(where, f"unknown key '{unknown[0]}' (allowed: {known})")
+        hint = did_you_mean(unknown[0], fields)
+        raise MissionError(where, f"unknown key '{unknown[0]}'{hint} (allowed: {known})")
     hints = get_type_hints(cls)
     values = {k: coerce(hints[k], v, f"{where}.{k}") for k, v in table.items()}
     try:
@@ -101,6 +110,92 @@ def coerce(tp: Any, value: Any, where: str) -> Any:
             raise MissionError(where, f"expected a string, got {value!r}")
         return value
     return value
+
+
+UNITS = {"m": "m", "mm": "mm", "um": "um", "s": "s", "ms": "ms", "deg": "deg", "rad": "rad",
+         "px": "px", "hz": "Hz", "kg": "kg", "m2": "m^2", "m_s": "m/s", "m_s2": "m/s^2",
+         "deg_s": "deg/s", "rad_s": "rad/s", "rad_s2": "rad/s^2", "rad_s3": "rad/s^3",
+         "fraction": "0..1", "prob": "0..1"}
+"""Unit of a field from how its name ends (``speed_m_s``: m/s), per the codebase's naming rule."""
+
+
+@dataclasses.dataclass(frozen=True)
+class OptionDoc:
+    """One option as ``vcpp stages`` prints it."""
+
+    name: str
+    type: str
+    unit: str
+    default: str
+    help: str
+
+
+def option_docs(cls: type) -> list[OptionDoc]:
+    """The init fields of an Options dataclass with type, unit, default and one line of meaning."""
+    hints = get_type_hints(cls)
+    docs = attribute_docstrings(cls)
+    out = []
+    for f in dataclasses.fields(cls):
+        if not f.init:
+            continue
+        meaning = f.metadata.get("help") or docs.get(f.name, "")
+        out.append(OptionDoc(name=f.name, type=type_name(hints.get(f.name, Any)),
+                             unit=f.metadata.get("unit") or unit_of(f.name),
+                             default=_default_text(f), help=" ".join(meaning.split())))
+    return out
+
+
+def unit_of(name: str) -> str:
+    parts = name.split("_")
+    for n in (2, 1):
+        if len(parts) > n and "_".join(parts[-n:]) in UNITS:
+            return UNITS["_".join(parts[-n:])]
+    return ""
+
+
+def attribute_docstrings(cls: type) -> dict[str, str]:
+    """``{field: first paragraph of the string literal after it}`` over ``cls`` and its bases."""
+    docs: dict[str, str] = {}
+    for klass in reversed(cls.__mro__):
+        try:
+            tree = ast.parse(textwrap.dedent(inspect.getsource(klass)))
+        except (OSError, TypeError, SyntaxError):
+            continue
+        body = tree.body[0].body if tree.body and isinstance(tree.body[0], ast.ClassDef) else []
+        for node, after in zip(body, body[1:]):
+            if (isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name)
+                    and isinstance(after, ast.Expr) and isinstance(after.value, ast.Constant)
+                    and isinstance(after.value.value, str)):
+                docs[node.target.id] = inspect.cleandoc(after.value.value).split("\n\n")[0]
+    return docs
+
+
+def type_name(tp: Any) -> str:
+    """A short readable name for an annotation: 'float | None', 'tuple[float, float, float]'."""
+    if isinstance(tp, type) and get_origin(tp) is None:
+        return "none" if tp is type(None) else tp.__name__
+    origin = get_origin(tp)
+    if origin in (typing.Union, types.UnionType):
+        return " | ".join(type_name(a) for a in get_args(tp))
+    if origin is Literal:
+        return " | ".join(repr(a) for a in get_args(tp))
+    if origin is not None:
+        args = ", ".join("..." if a is Ellipsis else type_name(a) for a in get_args(tp))
+        return f"{getattr(origin, '__name__', str(origin))}[{args}]" if args else origin.__name__
+    return str(tp).replace("typing.", "")
+
+
+def _default_text(f: dataclasses.Field) -> str:
+    """The default as it would be written in a mission file (TOML-like), 'none' for None."""
+    import json
+
+    if f.default is not dataclasses.MISSING:
+        value = f.default
+    elif f.default_factory is not dataclasses.MISSING:
+        value = f.default_factory()
+    else:
+        return "(required)"
+    return "none" if value is None else json.dumps(_plain(value), default=str)
 
 
 def _required(field: dataclasses.Field) -> bool:

@@ -13,8 +13,8 @@ from typing import Any, Iterable
 import pluggy
 
 from vcpp import hookspecs
+from vcpp.hookspecs import KINDS
 from vcpp.registry import Registry
-from vcpp.stages import KINDS
 
 GROUP = "vcpp"
 DISABLE_ENV = "VCPP_DISABLE_PLUGINS"
@@ -28,7 +28,8 @@ KIND_LABELS = {
 
 @dataclass
 class PluginInfo:
-    """One entry point: loaded (with its stages) or failed (with its error)."""
+    """One entry point: loaded (with its stages) or failed (with its error); ``failed`` holds
+    the stages whose module could not be imported, filled by ``check_plugins``."""
 
     name: str
     module: str
@@ -36,6 +37,7 @@ class PluginInfo:
     version: str
     error: str | None = None
     stages: dict[str, list[str]] = field(default_factory=dict)
+    failed: dict[str, str] = field(default_factory=dict)
 
 
 @dataclass
@@ -85,6 +87,23 @@ def load_plugins(extra: Iterable[tuple[str, ModuleType | Any]] = ()) -> Plugins:
                                 distribution="(in process)", version=""))
     pm.check_pending()
     return Plugins(registries=_fill(pm, infos), plugins=infos)
+
+
+def check_plugins(plugins: Plugins) -> int:
+    """Import every registered stage; a stage that fails is recorded in its plugin's ``failed``
+    (``"kind/name": error``). Returns the number of failures."""
+    by_name = {i.name: i for i in plugins.plugins}
+    failures = 0
+    for kind, registry in plugins.registries.items():
+        for entry in registry:
+            try:
+                entry.cls
+            except Exception as exc:  # report it, never crash the listing
+                failures += 1
+                info = by_name.get(entry.plugin)
+                if info is not None:
+                    info.failed[f"{kind}/{entry.name}"] = str(exc)
+    return failures
 
 
 def _fill(pm: pluggy.PluginManager, infos: list[PluginInfo]) -> dict[str, Registry]:

@@ -1,4 +1,20 @@
-"""Progress reporting for long stages: a bar on a terminal, silent in CI or with --quiet."""
+"""Progress reporting for long stages: a tqdm bar on a terminal, silent in CI or with --quiet.
+
+Stages get a ``Progress`` as ``ctx.progress`` and use it like this (tqdm is imported only when a
+bar is really shown)::
+
+    with ctx.progress.bar(generations, "rkga", unit="gen") as bar:
+        for g in range(generations):
+            ...
+            bar.update(1, best=cost, bound=lower_bound)   # figures shown after the bar
+
+    with ctx.progress.bar(None, "osm: reading", unit="elements") as bar:   # total unknown
+        bar.update(1000)
+
+    ctx.progress.note("visibility: compiling kernels (once per install)")   # one line, to stderr
+
+``VCPP_PROGRESS=1`` shows bars even when stderr is not a terminal; ``=0`` hides them.
+"""
 
 from __future__ import annotations
 
@@ -6,14 +22,18 @@ import os
 import sys
 from contextlib import contextmanager
 from dataclasses import dataclass
-from typing import Iterator
+from typing import IO, Any, Iterable, Iterator, TypeVar
+
+ENV = "VCPP_PROGRESS"
+X = TypeVar("X")
 
 
 @dataclass(frozen=True)
 class Progress:
-    """``with progress.bar(total, "visibility") as bar: bar.update(k)``."""
+    """Whether to show progress, and where (stderr unless a test passes a stream)."""
 
     enabled: bool
+    stream: IO[str] | None = None
 
     @staticmethod
     def quiet() -> "Progress":
@@ -21,24 +41,70 @@ class Progress:
 
     @staticmethod
     def auto(quiet: bool = False) -> "Progress":
-        on = not quiet and sys.stderr.isatty() and not os.environ.get("CI")
+        """On for an interactive terminal unless ``quiet``, CI, or VCPP_PROGRESS=0."""
+        forced = os.environ.get(ENV, "")
+        if quiet or forced == "0":
+            return Progress(False)
+        on = forced == "1" or (sys.stderr.isatty() and not os.environ.get("CI"))
         return Progress(on)
 
     @contextmanager
-    def bar(self, total: int, desc: str) -> Iterator["_Bar"]:
+    def bar(self, total: int | float | None, desc: str, unit: str = "it") -> Iterator["Bar"]:
+        """A bar of ``total`` steps (``None``: a counter with a rate), removed when done."""
         if not self.enabled:
-            yield _Bar(None)
+            yield Bar(None)
             return
         from tqdm import tqdm
 
-        with tqdm(total=total, desc=desc, leave=False, file=sys.stderr) as t:
-            yield _Bar(t)
+        with tqdm(total=total, desc=desc, unit=unit, leave=False, dynamic_ncols=True,
+                  file=self.stream or sys.stderr, mininterval=0.2) as t:
+            yield Bar(t)
+
+    def iterate(self, items: Iterable[X], desc: str, total: int | None = None,
+                unit: str = "it") -> Iterator[X]:
+        """``for x in progress.iterate(xs, "sfm", unit="images")``: a bar that follows a loop."""
+        if total is None and hasattr(items, "__len__"):
+            total = len(items)  # type: ignore[arg-type]
+        with self.bar(total, desc, unit) as bar:
+            for item in items:
+                yield item
+                bar.update(1)
+
+    def note(self, message: str) -> None:
+        """One line on stderr (between bars), e.g. 'compiling kernels'; nothing when quiet."""
+        if not self.enabled:
+            return
+        from tqdm import tqdm
+
+        tqdm.write(message, file=self.stream or sys.stderr)
 
 
-class _Bar:
+class Bar:
+    """What ``Progress.bar`` yields: ``update(n, **figures)`` and ``set(**figures)``."""
+
     def __init__(self, tqdm_bar) -> None:
         self._t = tqdm_bar
 
-    def update(self, n: int = 1) -> None:
+    def update(self, n: int | float = 1, **figures: Any) -> None:
+        if self._t is None:
+            return
+        if figures:
+            self._t.set_postfix(_fmt(figures), refresh=False)
+        self._t.update(n)
+
+    def set(self, **figures: Any) -> None:
+        """Show named figures after the bar (best cost, bound, gap ...) without advancing it."""
         if self._t is not None:
-            self._t.update(n)
+            self._t.set_postfix(_fmt(figures))
+
+    def describe(self, desc: str) -> None:
+        """Change the label (e.g. the phase of a multi-phase stage)."""
+        if self._t is not None:
+            self._t.set_description_str(desc)
+
+
+_Bar = Bar  # the old private name, for code written before Bar was public
+
+
+def _fmt(figures: dict[str, Any]) -> dict[str, str]:
+    return {k: (f"{v:.6g}" if isinstance(v, float) else str(v)) for k, v in figures.items()}

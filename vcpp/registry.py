@@ -1,22 +1,75 @@
-"""Registry[T]: the named stages of one kind that the installed plugins provide."""
+"""Registry[T]: the named stages of one kind that the installed plugins provide.
+
+A stage is registered either eagerly (``register.add(StageClass)``) or lazily by name and import
+path (``register.lazy("name", "package.module:StageClass")``); a lazy stage's module is imported
+only when the stage is first looked up (``get``/``entry(...).cls``), so listing plugins and stages
+costs no heavy imports."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Generic, Iterator, TypeVar
+import difflib
+import importlib
+from typing import Generic, Iterable, Iterator, TypeVar
 
 from vcpp.errors import PluginError, UnknownStageError
 
 T = TypeVar("T")
 
 
-@dataclass(frozen=True)
 class Entry(Generic[T]):
-    """One registered stage: its class and the plugin that provided it."""
+    """One registered stage: its name, the plugin that provided it, and its class (imported on
+    first use when it was registered by import path)."""
 
-    name: str
-    cls: type[T]
-    plugin: str
+    def __init__(self, name: str, plugin: str, kind: str, *, cls: type[T] | None = None,
+                 target: str | None = None, help: str | None = None) -> None:
+        self.name, self.plugin, self.kind = name, plugin, kind
+        self.target = target or f"{cls.__module__}:{cls.__qualname__}"
+        self.help = help
+        self._cls = cls
+
+    @property
+    def loaded(self) -> bool:
+        return self._cls is not None
+
+    @property
+    def cls(self) -> type[T]:
+        """The stage class; imports its module the first time for a lazy entry."""
+        if self._cls is None:
+            self._cls = self._load()
+        return self._cls
+
+    def _load(self) -> type[T]:
+        module_name, _, attr = self.target.partition(":")
+        try:
+            obj = importlib.import_module(module_name)
+            for part in attr.split("."):
+                obj = getattr(obj, part)
+        except Exception as exc:
+            raise PluginError(f"{self.kind} '{self.name}' of plugin '{self.plugin}' could not be "
+                              f"imported from {self.target}: {type(exc).__name__}: {exc}") from exc
+        _check_class(obj, self.kind, self.plugin)
+        if obj.name != self.name:
+            raise PluginError(f"plugin '{self.plugin}' registered {self.kind} '{self.name}' but "
+                              f"{self.target} is named '{obj.name}'")
+        return obj
+
+    def __repr__(self) -> str:
+        return f"Entry({self.kind} {self.name!r} from {self.plugin}: {self.target})"
+
+
+def _check_class(cls: object, kind: str, plugin: str) -> None:
+    name = getattr(cls, "name", None)
+    label = getattr(cls, "__qualname__", repr(cls))
+    if not isinstance(name, str) or not name:
+        raise PluginError(f"{plugin}: {kind} class {label} has no 'name'")
+    if not hasattr(cls, "Options"):
+        raise PluginError(f"{plugin}: {kind} '{name}' has no nested Options class")
+
+
+def did_you_mean(word: str, choices: Iterable[str]) -> str:
+    """' (did you mean 'x'?)' for the closest of ``choices``, or '' when none is close."""
+    close = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.6)
+    return f" (did you mean '{close[0]}'?)" if close else ""
 
 
 class Registry(Generic[T]):
@@ -29,32 +82,41 @@ class Registry(Generic[T]):
 
     def add(self, cls: type[T]) -> type[T]:
         """Register a stage class; its ``name`` ClassVar is the name missions use."""
-        name = getattr(cls, "name", None)
-        if not isinstance(name, str) or not name:
-            raise PluginError(f"{self._plugin}: {self.kind} class {cls.__qualname__} has no 'name'")
-        if not hasattr(cls, "Options"):
-            raise PluginError(f"{self._plugin}: {self.kind} '{name}' has no nested Options class")
-        if name in self._entries:
-            other = self._entries[name].plugin
-            raise PluginError(
-                f"{self.kind} '{name}' is registered twice (by plugin '{other}' and by '{self._plugin}')"
-            )
-        self._entries[name] = Entry(name, cls, self._plugin)
+        _check_class(cls, self.kind, self._plugin)
+        self._put(Entry(cls.name, self._plugin, self.kind, cls=cls, help=getattr(cls, "help", None)))
         return cls
+
+    def lazy(self, name: str, target: str, *, help: str | None = None) -> None:
+        """Register the stage ``name`` by import path ``"package.module:Class"``, imported only
+        when a mission (or ``vcpp plugins --check``) uses it. ``help`` is the one-line summary
+        commands show in ``vcpp --help`` without importing their module."""
+        if not isinstance(name, str) or not name:
+            raise PluginError(f"{self._plugin}: lazy {self.kind} needs a non-empty name")
+        module, sep, attr = target.partition(":")
+        if not module or not sep or not attr:
+            raise PluginError(f"{self._plugin}: {self.kind} '{name}': import path {target!r} is "
+                              "not of the form 'package.module:Class'")
+        self._put(Entry(name, self._plugin, self.kind, target=target, help=help))
+
+    def _put(self, entry: Entry[T]) -> None:
+        if entry.name in self._entries:
+            other = self._entries[entry.name].plugin
+            raise PluginError(f"{self.kind} '{entry.name}' is registered twice "
+                              f"(by plugin '{other}' and by '{self._plugin}')")
+        self._entries[entry.name] = entry
 
     def get(self, name: str) -> type[T]:
         """The class registered as ``name``, or an error listing the installed names."""
-        try:
-            return self._entries[name].cls
-        except KeyError:
-            known = ", ".join(sorted(self._entries)) or "none"
-            raise UnknownStageError(
-                f"no {self.kind} named '{name}' is installed (installed: {known})"
-            ) from None
+        return self.entry(name).cls
 
     def entry(self, name: str) -> Entry[T]:
-        self.get(name)
-        return self._entries[name]
+        """The entry for ``name`` (its class not imported yet), or an error naming the closest."""
+        try:
+            return self._entries[name]
+        except KeyError:
+            known = ", ".join(sorted(self._entries)) or "none"
+            raise UnknownStageError(f"no {self.kind} named '{name}' is installed"
+                                    f"{did_you_mean(name, self._entries)} (installed: {known})") from None
 
     def names(self) -> list[str]:
         return sorted(self._entries)

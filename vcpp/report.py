@@ -33,14 +33,3 @@ def plan_summary(plan: Plan, out_dir: Path) -> str:
     ]
     return "\n".join(lines)
 
-
-def plugin_table(plugins) -> str:
-    lines = []
-    for p in plugins.plugins:
-        head = f"{p.name} ({p.distribution} {p.version})"
-        if p.error:
-            lines.append(f"{head}: UNAVAILABLE: {p.error}")
-            continue
-        stages = "; ".join(f"{kind}: {', '.join(names)}" for kind, names in sorted(p.stages.items()))
-        lines.append(f"{head}: {stages or 'no stages'}")
-    return "\n".join(lines)

@@ -1,32 +1,23 @@
 """vcpp_arm: industrial-arm inspection cell (IK clusters, collision-free motions, ruckig timing)."""
-from __future__ import annotations
 
 import vcpp
 
 
 @vcpp.hookimpl
 def vcpp_register_targets(register):
-    from vcpp_arm.target import ArmCellTarget
-
-    register.add(ArmCellTarget)
+    register.lazy("arm-cell", "vcpp_arm.target:ArmCellTarget")
 
 
 @vcpp.hookimpl
 def vcpp_register_platforms(register):
-    from vcpp_arm.platform import ArmPlatform
-
-    register.add(ArmPlatform)
+    register.lazy("arm", "vcpp_arm.platform:ArmPlatform")
 
 
 @vcpp.hookimpl
 def vcpp_register_exporters(register):
-    from vcpp_arm.export import ArmTrajectoryExporter
-
-    register.add(ArmTrajectoryExporter)
+    register.lazy("arm-trajectory", "vcpp_arm.export:ArmTrajectoryExporter")
 
 
 @vcpp.hookimpl
 def vcpp_register_checkers(register):
-    from vcpp_arm.check import ArmTrajectoryChecker
-
-    register.add(ArmTrajectoryChecker)
+    register.lazy("arm-trajectory", "vcpp_arm.check:ArmTrajectoryChecker")

@@ -5,6 +5,5 @@ import vcpp
 
 @vcpp.hookimpl
 def vcpp_register_commands(register):
-    from vcpp_calib.command import CalibrateCommand
-
-    register.add(CalibrateCommand)
+    register.lazy("calibrate", "vcpp_calib.command:CalibrateCommand",
+                  help='calibrate an arm (POE + GP residual) from measured poses, or simulate data')

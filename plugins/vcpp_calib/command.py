@@ -62,18 +62,23 @@ class CalibrateCommand(StageBase):
         parser.add_argument("--robot", default=None, help="shipped robot (irb4400, the default)")
         parser.add_argument("--urdf", type=Path, default=None, help="URDF of any serial arm instead")
         parser.add_argument("--tool", default="tool0", help="frame whose pose was measured (default tool0)")
-        parser.add_argument("--method", choices=METHODS, default=d.method)
+        parser.add_argument("--method", choices=METHODS, default=d.method,
+                            help="what is identified: base and tool only, all POE joint frames, "
+                                 "or POE plus a GP residual on the joints (and payload)")
         parser.add_argument("--kernel", choices=("thesis", "ard"), default=d.kernel,
                             help="GP kernel: eq. 6.5 (one length scale) or one length scale per input")
         parser.add_argument("--per-output", action="store_true",
                             help="one set of GP hyperparameters per twist component (slower)")
         parser.add_argument("--folds", type=int, default=d.folds, help="k-fold cross-validation (0: off)")
-        parser.add_argument("--damping", type=float, default=d.damping, help="damped least-squares lambda")
-        parser.add_argument("--iterations", type=int, default=d.max_iterations)
-        parser.add_argument("--gp-restarts", type=int, default=d.gp_restarts)
+        parser.add_argument("--damping", type=float, default=d.damping,
+                            help="damped least-squares lambda of the POE identification (0: Gauss-Newton)")
+        parser.add_argument("--iterations", type=int, default=d.max_iterations,
+                            help="most POE identification iterations")
+        parser.add_argument("--gp-restarts", type=int, default=d.gp_restarts,
+                            help="extra random starts of the GP hyperparameter fit")
         parser.add_argument("--compare", action="store_true",
                             help="also cross-validate the other three methods in the report")
-        parser.add_argument("--seed", type=int, default=0)
+        parser.add_argument("--seed", type=int, default=0, help="random seed (folds, simulation, GP restarts)")
         parser.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
         sim = parser.add_argument_group("simulation")
         sim.add_argument("--simulate", type=int, default=None, metavar="N",

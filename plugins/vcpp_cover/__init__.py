@@ -2,9 +2,7 @@
 
 import vcpp
 
-from vcpp_cover.greedy import GreedySolver
-
 
 @vcpp.hookimpl
 def vcpp_register_solvers(register):
-    register.add(GreedySolver)
+    register.lazy("greedy", "vcpp_cover.greedy:GreedySolver")

@@ -2,13 +2,9 @@
 
 import vcpp
 
-from vcpp_exporters.coverage_ply import CoveragePlyExporter
-from vcpp_exporters.plan_json import PlanJsonExporter
-from vcpp_exporters.viewpoints_csv import ViewpointsCsvExporter
-
 
 @vcpp.hookimpl
 def vcpp_register_exporters(register):
-    register.add(PlanJsonExporter)
-    register.add(ViewpointsCsvExporter)
-    register.add(CoveragePlyExporter)
+    register.lazy("plan-json", "vcpp_exporters.plan_json:PlanJsonExporter")
+    register.lazy("viewpoints-csv", "vcpp_exporters.viewpoints_csv:ViewpointsCsvExporter")
+    register.lazy("coverage-ply", "vcpp_exporters.coverage_ply:CoveragePlyExporter")

@@ -2,13 +2,10 @@
 
 import vcpp
 
-from vcpp_mesh.mesh_file import MeshTarget
-from vcpp_mesh.primitives import BoxesTarget, BoxTarget, CylinderTarget
-
 
 @vcpp.hookimpl
 def vcpp_register_targets(register):
-    register.add(MeshTarget)
-    register.add(BoxTarget)
-    register.add(CylinderTarget)
-    register.add(BoxesTarget)
+    register.lazy("box", "vcpp_mesh.primitives:BoxTarget")
+    register.lazy("boxes", "vcpp_mesh.primitives:BoxesTarget")
+    register.lazy("cylinder", "vcpp_mesh.primitives:CylinderTarget")
+    register.lazy("mesh", "vcpp_mesh.mesh_file:MeshTarget")

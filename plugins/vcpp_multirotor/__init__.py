@@ -5,6 +5,4 @@ import vcpp
 
 @vcpp.hookimpl
 def vcpp_register_platforms(register):
-    from vcpp_multirotor.platform import MultirotorPlatform
-
-    register.add(MultirotorPlatform)
+    register.lazy("multirotor", "vcpp_multirotor.platform:MultirotorPlatform")

@@ -5,13 +5,10 @@ import vcpp
 
 @vcpp.hookimpl
 def vcpp_register_targets(register):
-    from vcpp_osm.target import OsmTarget
-
-    register.add(OsmTarget)
+    register.lazy("osm", "vcpp_osm.target:OsmTarget")
 
 
 @vcpp.hookimpl
 def vcpp_register_commands(register):
-    from vcpp_osm.command import OsmListCommand
-
-    register.add(OsmListCommand)
+    register.lazy("osm-list", "vcpp_osm.command:OsmListCommand",
+                  help='list the buildings of an OSM / Overpass / GeoJSON file (ids, names, heights)')

@@ -29,7 +29,7 @@ class OsmListCommand(StageBase):
         pass
 
     def add_arguments(self, parser: argparse.ArgumentParser) -> None:
-        parser.add_argument("file", type=Path)
+        parser.add_argument("file", type=Path, help="an .osm (XML), .osm.pbf, Overpass .json or .geojson file")
         parser.add_argument("--find", default="", help="only buildings whose id or name contains this text")
         parser.add_argument("--limit", type=int, default=40, help="at most this many rows (0: all)")
         parser.add_argument("--warnings", action="store_true", help="print every import warning too")

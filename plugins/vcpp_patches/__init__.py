@@ -2,9 +2,7 @@
 
 import vcpp
 
-from vcpp_patches.uniform import UniformPatcher
-
 
 @vcpp.hookimpl
 def vcpp_register_patchers(register):
-    register.add(UniformPatcher)
+    register.lazy("uniform", "vcpp_patches.uniform:UniformPatcher")

@@ -2,9 +2,7 @@
 
 import vcpp
 
-from vcpp_pinhole.pinhole import PinholeVisibility
-
 
 @vcpp.hookimpl
 def vcpp_register_visibility_models(register):
-    register.add(PinholeVisibility)
+    register.lazy("pinhole", "vcpp_pinhole.pinhole:PinholeVisibility")

@@ -2,11 +2,8 @@
 
 import vcpp
 
-from vcpp_samplers.offset import OffsetSampler
-from vcpp_samplers.sphere import SphereSampler
-
 
 @vcpp.hookimpl
 def vcpp_register_samplers(register):
-    register.add(OffsetSampler)
-    register.add(SphereSampler)
+    register.lazy("offset", "vcpp_samplers.offset:OffsetSampler")
+    register.lazy("sphere", "vcpp_samplers.sphere:SphereSampler")

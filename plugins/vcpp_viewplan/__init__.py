@@ -3,23 +3,16 @@
 
 import vcpp
 
-from vcpp_viewplan.connected_greedy import ConnectedGreedySolver
-from vcpp_viewplan.connected_ilp import ConnectedIlpSolver
-from vcpp_viewplan.dilation import DilationSampler
-from vcpp_viewplan.ilp_solver import IlpSolver
-from vcpp_viewplan.medial import MedialSampler
-from vcpp_viewplan.rkga_solver import RkgaSolver
-
 
 @vcpp.hookimpl
 def vcpp_register_samplers(register):
-    register.add(DilationSampler)
-    register.add(MedialSampler)
+    register.lazy("dilation", "vcpp_viewplan.dilation:DilationSampler")
+    register.lazy("medial", "vcpp_viewplan.medial:MedialSampler")
 
 
 @vcpp.hookimpl
 def vcpp_register_solvers(register):
-    register.add(RkgaSolver)
-    register.add(IlpSolver)
-    register.add(ConnectedGreedySolver)
-    register.add(ConnectedIlpSolver)
+    register.lazy("rkga", "vcpp_viewplan.rkga_solver:RkgaSolver")
+    register.lazy("ilp", "vcpp_viewplan.ilp_solver:IlpSolver")
+    register.lazy("connected-greedy", "vcpp_viewplan.connected_greedy:ConnectedGreedySolver")
+    register.lazy("connected-ilp", "vcpp_viewplan.connected_ilp:ConnectedIlpSolver")

@@ -12,8 +12,7 @@ from vcpp.stages.target import Target
 from vcpp.stages.travel import HOME, TravelModel, cluster_nodes, tour_time_s
 from vcpp.stages.visibility import VisibilityModel
 
-KINDS = ("targets", "patchers", "samplers", "visibility_models", "solvers", "platforms",
-         "exporters", "checkers", "commands")
+from vcpp.hookspecs import KINDS
 
 __all__ = [
     "KINDS", "HOME", "CheckReport", "Checker", "Command", "CoverProblem", "Exporter", "Leg",

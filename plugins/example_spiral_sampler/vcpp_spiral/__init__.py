@@ -1,10 +1,9 @@
-"""Example third-party vcpp plugin: registers the `spiral` sampler."""
+"""Example third-party vcpp plugin: registers the `spiral` sampler (lazily: its module, and
+numpy with it, is imported only when a mission uses the sampler)."""
 
 import vcpp
-
-from vcpp_spiral.helix import SpiralSampler
 
 
 @vcpp.hookimpl
 def vcpp_register_samplers(register):
-    register.add(SpiralSampler)
+    register.lazy("spiral", "vcpp_spiral.helix:SpiralSampler")

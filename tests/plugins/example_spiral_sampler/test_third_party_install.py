@@ -4,6 +4,7 @@ uninstalled; a plugin that fails to import is listed as unavailable, never break
 import json
 import os
 import shutil
+import site
 import subprocess
 import sys
 import textwrap
@@ -30,11 +31,26 @@ def plugin_rows(py: Path) -> dict:
     return {r["name"]: r for r in json.loads(done.stdout)}
 
 
+def running_site_dirs() -> list[str]:
+    """The site directories of the interpreter running the tests (a virtualenv's own and, when it
+    has them, the system's), in its sys.path order."""
+    dirs = [*site.getsitepackages(), site.getusersitepackages()]
+    return [p for p in sys.path if p in dirs and Path(p).is_dir()]
+
+
 @pytest.fixture(scope="module")
 def env_python(tmp_path_factory) -> Path:
+    """A throw-away venv that sees exactly the running interpreter's packages (vcpp included,
+    however it is installed) behind its own site-packages, where the tests install plugins.
+    ``system_site_packages=True`` would see the *base* interpreter's packages instead, which,
+    from inside a virtualenv, lack the ones installed there."""
     where = tmp_path_factory.mktemp("venv")
-    venv.EnvBuilder(system_site_packages=True, with_pip=False).create(where)
-    return where / "bin" / "python"
+    venv.EnvBuilder(system_site_packages=False, with_pip=False).create(where)
+    py = where / "bin" / "python"
+    own = run(py, "-c", "import site; print(site.getsitepackages()[0])").stdout.strip()
+    lines = [f"import site; site.addsitedir({d!r})" for d in running_site_dirs()]
+    (Path(own) / "_running_interpreter.pth").write_text("\n".join(lines) + "\n")
+    return py
 
 
 def pip(py: Path, *args):

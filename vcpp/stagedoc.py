@@ -1,0 +1,58 @@
+"""`vcpp stages [KIND [NAME]]`: the installed stages and their options, read from the Options
+dataclasses themselves (type, unit, default, attribute docstring), so the listing cannot drift."""
+
+from __future__ import annotations
+
+import inspect
+
+from vcpp.errors import UnknownStageError
+from vcpp.hookspecs import KINDS
+from vcpp.options import option_docs
+from vcpp.registry import did_you_mean
+
+SINGULAR = {"target": "targets", "patcher": "patchers", "patches": "patchers", "sampler": "samplers",
+            "visibility": "visibility_models", "visibility_model": "visibility_models",
+            "solver": "solvers", "platform": "platforms", "exporter": "exporters",
+            "outputs": "exporters", "checker": "checkers", "checks": "checkers", "command": "commands"}
+"""Kind names as a mission file spells its tables (``[sampler]``, ``[[outputs]]``) or singular."""
+
+
+def kind_of(word: str) -> str:
+    """The registry kind a user means by ``word`` ('solver', 'solvers', '[[outputs]]' ...)."""
+    key = word.strip("[]").replace("-", "_").lower()
+    if key in KINDS:
+        return key
+    if key in SINGULAR:
+        return SINGULAR[key]
+    raise UnknownStageError(f"no stage kind '{word}'{did_you_mean(key, [*KINDS, *SINGULAR])} "
+                            f"(kinds: {', '.join(KINDS)})")
+
+
+def describe(plugins, kind: str | None = None, name: str | None = None) -> str:
+    """Names (and one line each) of all stages, or the full option tables of KIND [NAME]."""
+    if kind is None:
+        return "\n".join(_kind_overview(plugins, k) for k in KINDS if len(plugins.registries[k]))
+    registry = plugins.registries[kind_of(kind)]
+    entries = [registry.entry(name)] if name is not None else list(registry)
+    return "\n\n".join(stage_text(e, registry.kind) for e in entries)
+
+
+def _kind_overview(plugins, kind: str) -> str:
+    names = ", ".join(plugins.registries[kind].names())
+    return f"{kind}: {names}"
+
+
+def stage_text(entry, label: str) -> str:
+    """A stage's heading, summary, and one line per option (name, type, unit, default, meaning)."""
+    cls = entry.cls
+    summary = (inspect.getdoc(cls) or "").split("\n\n")[0].replace("\n", " ")
+    lines = [f"{label} '{entry.name}' (plugin {entry.plugin}): {summary}".rstrip(": ")]
+    docs = option_docs(cls.Options)
+    if not docs:
+        lines.append("  (no options)")
+    width = max((len(d.name) for d in docs), default=0)
+    for d in docs:
+        unit = f" [{d.unit}]" if d.unit else ""
+        lines.append(f"  {d.name:<{width}}  {d.type}{unit}, default {d.default}"
+                     + (f": {d.help}" if d.help else ""))
+    return "\n".join(lines)

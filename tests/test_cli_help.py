@@ -41,7 +41,8 @@ def test_first_party_registration_is_lazy():
     plugins = load_plugins()
     eager = [f"{k}/{e.name}" for k, r in plugins.registries.items() for e in r
              if e.loaded and e.plugin != "spiral"]
-    assert eager == []
+    assert eager == [], ("register these first-party stages lazily in the plugin's __init__.py: "
+                         "register.lazy('name', 'package.module:Class') instead of register.add(Class)")
 
 
 def test_a_mission_imports_only_its_stages():

@@ -1,18 +1,32 @@
-"""Benchmark: the pinhole visibility stage at ~2,500 patches x 3,000 candidates vs bare Embree.
+"""Benchmark: the pinhole visibility stage at ~2,500 patches x 3,000 candidates vs bare Embree,
+and its growth with the scene on a row of 4 to 128 buildings.
 
 Runs the whole stage (frustum, depth, incidence tests and occlusion rays) several times, as a first
 call (a fresh model instance, which builds the occluders' Embree scene) and as a later round (the
 sampler's rounds reuse it), interleaved with casting exactly the same occlusion rays straight into
 Embree in the same process, and reports medians and their ratios.  Usage: python tools/bench_visibility.py [--repeats 5]
+
+``--row 4,8,16,32,64,128``: a row of 20 x 30 x 15 m boxes 10 m apart, 600 patches and the offset
+sampler's candidates (12 m) per building, mission 01's camera; per size, in a child process: the
+stage's time per visible pair, the scan alone, tree nodes tested per camera and the peak memory.
+``--baseline DIR`` runs each size a second time, side by side, with DIR first on the path (an
+older ``vcpp_pinhole`` checked out there) and checks that both give the same matrix.
 """
 
 from __future__ import annotations
 
 import argparse
+import hashlib
+import json
 import math
+import os
+import resource
 import statistics
+import subprocess
+import sys
 import threading
 import time
+from pathlib import Path
 
 import numba
 import numpy as np
@@ -91,10 +105,94 @@ def medians(samples: list[tuple[float, float]]) -> tuple[float, float]:
     return statistics.median(s[0] for s in samples), statistics.median(s[1] for s in samples)
 
 
+def build_row(plugins, buildings: int):
+    """A row of ``buildings`` 20 x 30 x 15 m boxes 10 m apart: 600 patches and the offset
+    sampler's candidates at 12 m per building, mission 01's camera."""
+    import trimesh
+
+    from vcpp.model.scene import Scene
+
+    ctx = context(0)
+    boxes = []
+    for i in range(buildings):
+        box = trimesh.creation.box(extents=[20.0, 30.0, 15.0])
+        box.apply_translation([30.0 * i, 0.0, 7.5])
+        boxes.append(box)
+    scene = Scene(targets=tuple(boxes), obstacles=(), ground_z_m=0.0,
+                  target_names=tuple(f"b{i}" for i in range(buildings)))
+    patches = instantiate(plugins.patchers.get("uniform"), {"target_patches": 600 * buildings}).patch(scene, ctx)
+    camera = Camera.from_35mm(width_px=3000, height_px=2000, focal_35mm_mm=20.0, depth_min_m=1.0,
+                              depth_max_m=30.0, max_incidence_rad=math.radians(80.0))
+    platform = instantiate(plugins.platforms.get("multirotor"), {"clearance_m": 3.0})
+    problem = SamplingProblem(scene=scene, patches=patches, camera=camera, requirement=Requirement(),
+                              admissible=lambda p: platform.admissible(scene, p))
+    cands = instantiate(plugins.samplers.get("offset"), {"distance_m": 12.0}).sample(problem, ctx)
+    return scene, patches, camera, cands
+
+
+def row_one(buildings: int, repeats: int) -> dict:
+    """One row size, measured in this process: a JSON-able record."""
+    plugins = load_plugins()
+    scene, patches, camera, cands = build_row(plugins, buildings)
+    cls = plugins.visibility_models.get("pinhole")
+    ctx = context(0)
+    vis = instantiate(cls).compute(scene, patches, camera, cands, ctx)  # compile or cache load
+    stage = medians([timed(lambda: instantiate(cls).compute(scene, patches, camera, cands, ctx))
+                     for _ in range(repeats)])
+    from vcpp_pinhole.frustum_jit import PointBlocks
+
+    blocks = PointBlocks(patches.centers_m, patches.normals)
+    scan = medians([timed(lambda: blocks.scan(camera, cands.positions_m, cands.rotations))
+                    for _ in range(repeats)])
+    last = blocks.scan(camera, cands.positions_m, cands.rotations)
+    tested = getattr(last, "tested", None)  # the tree walk's count (the dense scan has none)
+    digest = hashlib.sha256(vis.indptr.tobytes() + vis.indices.tobytes()).hexdigest()[:16]
+    return {"buildings": buildings, "patches": len(patches), "candidates": len(cands), "nnz": int(vis.nnz),
+            "stage_wall_s": stage[0], "stage_cpu_s": stage[1], "scan_wall_s": scan[0], "scan_cpu_s": scan[1],
+            "ns_per_visible_pair": stage[0] / max(1, vis.nnz) * 1e9, "blocks": len(blocks.blocks),
+            "nodes_tested_per_camera": None if tested is None else tested / len(cands),
+            "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, "matrix_sha": digest}
+
+
+def row(sizes: list[int], repeats: int, baseline: Path | None, out: Path | None) -> None:
+    """Each size in a child process (and again with the baseline's code), side by side."""
+    records = []
+    for n in sizes:
+        for label, path in (("current", None), ("baseline", baseline)):
+            if label == "baseline" and path is None:
+                continue
+            env = dict(os.environ)
+            if path is not None:
+                env["PYTHONPATH"] = f"{path}:{env.get('PYTHONPATH', '')}"
+            done = subprocess.run([sys.executable, __file__, "--row-one", str(n), "--repeats", str(repeats)],
+                                  env=env, capture_output=True, text=True, check=True)
+            rec = dict(json.loads(done.stdout.strip().splitlines()[-1]), code=label)
+            records.append(rec)
+            print(f"{label:8} {n:4} buildings: {rec['patches']:6} patches, {rec['candidates']:6} candidates, "
+                  f"{rec['nnz']:9,} visible pairs; stage {rec['stage_wall_s']:.3f} s "
+                  f"({rec['ns_per_visible_pair']:.0f} ns/pair), scan {rec['scan_wall_s']:.3f} s, "
+                  f"nodes/camera {rec['nodes_tested_per_camera']}, peak {rec['peak_rss_mb']:.0f} MB, "
+                  f"matrix {rec['matrix_sha']}", flush=True)
+        if out is not None:
+            out.parent.mkdir(parents=True, exist_ok=True)
+            out.write_text(json.dumps({"load_1min": os.getloadavg()[0], "repeats": repeats,
+                                       "records": records}, indent=1))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--row", help="comma-separated building counts for the row benchmark")
+    parser.add_argument("--row-one", type=int, help=argparse.SUPPRESS)
+    parser.add_argument("--baseline", type=Path, help="a directory holding an older vcpp_pinhole")
+    parser.add_argument("--json", type=Path, help="write the row benchmark's records here")
     args = parser.parse_args()
+    if args.row_one:
+        print(json.dumps(row_one(args.row_one, args.repeats)))
+        return
+    if args.row:
+        row([int(n) for n in args.row.split(",")], args.repeats, args.baseline, args.json)
+        return
     plugins = load_plugins()
     scene, patches, camera, cands = build(plugins)
     model = instantiate(plugins.visibility_models.get("pinhole"))

@@ -13,7 +13,7 @@ import numba
 import numpy as np
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _by_patch(offsets, points, hits, owner, n_patch):
     """Clear pairs counting-sorted by patch: (patch pointers, viewpoint of each pair)."""
     ptr = np.zeros(n_patch + 1, np.int64)
@@ -33,7 +33,7 @@ def _by_patch(offsets, points, hits, owner, n_patch):
     return ptr, rows
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _whole_patches(ptr, rows, need):
     """Keep one entry per (patch, viewpoint) run of exactly ``need`` clear points."""
     out_ptr = np.zeros(len(ptr), np.int64)
@@ -53,7 +53,7 @@ def _whole_patches(ptr, rows, need):
     return out_ptr, out[:n]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _by_viewpoint(ptr, rows, n_rows):
     """Transpose patch-major pairs back to rows; each row's patches come out ascending."""
     indptr = np.zeros(n_rows + 1, np.int32)

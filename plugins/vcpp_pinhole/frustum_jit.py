@@ -1,32 +1,28 @@
-"""The geometric visibility tests compiled with numba.
+"""The geometric visibility tests compiled with numba, walking the culling-block tree.
 
-Test points are grouped into small blocks of similar position and normal; a block is skipped for a
-camera when its bounding sphere lies outside the depth slab or a side plane of the frustum, or
-when its normal cone cannot come within the maximum incidence angle of the camera. Groups of
-blocks are culled the same way first. The points of a remaining block are tested together,
-without branches; cameras are spread over the cores.
+For each camera the tree of ``block_tree`` is walked from the top: a node is skipped with its
+whole subtree when its bounding sphere lies outside the depth slab or a side plane of the
+frustum, or when its normal cone cannot come within the maximum incidence angle of the camera,
+so a camera visits the blocks near its frustum, not every block. The points of a remaining block
+are tested together, without branches. The kernels are plain loops without ``parallel``: they
+compile in about a second and release the GIL, so the caller runs them on its own threads.
 """
 
 from __future__ import annotations
 
 import math
-import os
 from dataclasses import dataclass
 
-# Kernels here last milliseconds. With OpenMP's default (active) waiting, a thread that finishes
-# early spins while its partner shares a core with another process, and two threads took 4x as
-# long as one on a half-busy machine; passive waiting costs nothing measurable when idle. Read
-# by the OpenMP runtime numba loads at its first parallel launch (unless the user set it).
-os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+import numba
+import numpy as np
 
-import numba  # noqa: E402
-import numpy as np  # noqa: E402
+from vcpp.model.camera import Camera
 
-from vcpp.model.camera import Camera  # noqa: E402
+from vcpp_pinhole.block_tree import BLOCK, FAN, BlockTree
 
-numba.config.THREADING_LAYER_PRIORITY = ["omp", "workqueue", "tbb"]
-BLOCK = 16  # points per culling block (one bit each in a uint16 mask)
-SUPER = 8  # blocks per culling group, tested before its blocks
+ALL_PAIRS = 2**62  # a pair budget that never stops a scan
+ENTRIES = 4_000_000  # at most this many blocks seen (+ one camera's worth) per scan, 6 B each
+CAMERAS_PER_SCAN = 65536  # a scan's per-camera arrays stay small however many cameras remain
 
 
 @numba.njit(cache=True, inline="always")
@@ -97,39 +93,59 @@ def _group_mask(cam, planes, c, r, bt, first, count):
     return mask
 
 
-@numba.njit(cache=True, parallel=True, error_model="numpy")
-def _scan(cam, planes, centres, rotations, xyz, nrm, supers_t, blocks_t, bits):
-    """Pass 1: for each camera and block, a 16-bit mask of the points that pass; counts. Blocks
-    are culled SUPER at a time first, by the bounds of their group, then together."""
-    counts = np.zeros(len(centres), np.int64)
-    n_blocks = blocks_t.shape[1]
-    for i in numba.prange(len(centres)):
-        k = 0
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _scan(cam, planes, centres, rotations, xyz, nrm, tree_t, level_first, level_count, max_pairs,
+          entry_block, entry_mask, entry_end, pair_end):
+    """Pass 1, camera after camera: the blocks holding passing points, each with the 16-bit mask
+    of those points (``entry_block``, ``entry_mask``, ending at ``entry_end[i]`` for camera i),
+    and the pairs so far (``pair_end``). Stops before a camera that would take the pairs past
+    ``max_pairs`` or overflow the entries (the first camera is always taken: the entries hold
+    at least one per block). Returns (cameras scanned, tree nodes tested)."""
+    top = len(level_first) - 1
+    stack_level = np.empty(FAN * (top + 1), np.int64)
+    stack_node = np.empty(FAN * (top + 1), np.int64)
+    rows = np.empty((3, 3))
+    e, pairs, tested = 0, 0, 0
+    for i in range(len(centres)):
         c, r = centres[i], rotations[i]
-        rows = np.empty((3, 3))
         for a in range(3):
             rows[0, a] = r[a, 2]
             rows[1, a] = cam[0] * r[a, 0] + cam[2] * r[a, 2]
             rows[2, a] = cam[1] * r[a, 1] + cam[3] * r[a, 2]
-        for s in range(supers_t.shape[1]):
-            if not _group_mask(cam, planes, c, r, supers_t, s, 1):
-                continue
-            first = s * SUPER
-            count = min(SUPER, n_blocks - first)
-            near = _group_mask(cam, planes, c, r, blocks_t, first, count)
-            for t in range(count):
+        level, node, sp, full = top + 1, 0, 0, False  # from a virtual root over the top level
+        while True:
+            child, first = level - 1, node * FAN
+            count = min(FAN, level_count[child] - first)
+            near = _group_mask(cam, planes, c, r, tree_t, level_first[child] + first, count)
+            tested += count
+            for t in range(count - 1, -1, -1):  # pushed in reverse: visited in ascending order
+                if (near >> t) & 1 and child > 0:
+                    stack_level[sp], stack_node[sp] = child, first + t
+                    sp += 1
+            for t in range(count if child == 0 else 0):
                 if not (near >> t) & 1:
                     continue
                 mask = _block_mask(cam, c, rows, xyz, nrm, first + t)
                 if mask:
-                    bits[i, first + t] = mask
-                    k += _popcount(mask)
-        counts[i] = k
-    return counts
+                    if e == len(entry_block):
+                        full = True
+                        break
+                    entry_block[e], entry_mask[e] = first + t, mask
+                    e += 1
+                    pairs += _popcount(mask)
+            if full or sp == 0:
+                break
+            sp -= 1
+            level, node = stack_level[sp], stack_node[sp]
+        if i > 0 and (full or pairs > max_pairs):
+            return i, tested
+        entry_end[i], pair_end[i] = e, pairs
+    return len(centres), tested
 
 
 @numba.njit(cache=True, nogil=True)
-def _emit(centres, lifted, order, bits, offsets, first, last, shift, lift, pj, origins, directions, lengths):
+def _emit(centres, lifted, order, entry_block, entry_mask, entry_offsets, offsets, first, last, shift, lift,
+          pj, origins, directions, lengths):
     """Pass 2, for cameras first..last-1: the passing points (from ``offsets[first]`` on, so a
     batch writes from 0) and their occlusion rays: from the point lifted off the surface
     (``lifted``, in the occluders' frame shifted by ``shift``) to the camera, as float32 for
@@ -139,10 +155,8 @@ def _emit(centres, lifted, order, bits, offsets, first, last, shift, lift, pj, o
     for i in range(first, last):
         k = offsets[i] - base
         c0, c1, c2 = centres[i, 0] - shift[0], centres[i, 1] - shift[1], centres[i, 2] - shift[2]
-        for b in range(bits.shape[1]):
-            mask = bits[i, b]
-            if mask == 0:
-                continue
+        for e in range(entry_offsets[i], entry_offsets[i + 1]):
+            mask, b = entry_mask[e], entry_block[e]
             for t in range(BLOCK):
                 if not (mask >> t) & 1:
                     continue
@@ -160,12 +174,16 @@ def _emit(centres, lifted, order, bits, offsets, first, last, shift, lift, pj, o
 
 @dataclass(frozen=True, eq=False)
 class Scan:
-    """Pass 1's result for a set of cameras: per (camera, block) point masks and, per camera,
-    the range of its passing pairs (``offsets``, (c+1,))."""
+    """Pass 1's result for a run of cameras: the blocks seen from each, with their point masks
+    (``entry_block``, ``entry_mask``, camera c's in ``entry_offsets[c]:entry_offsets[c+1]``),
+    the range of each camera's passing pairs (``offsets``, (c+1,)) and the tree nodes tested."""
 
     centres: np.ndarray
-    bits: np.ndarray
+    entry_block: np.ndarray
+    entry_mask: np.ndarray
+    entry_offsets: np.ndarray
     offsets: np.ndarray
+    tested: int
 
     @property
     def total(self) -> int:
@@ -182,32 +200,44 @@ class Scan:
 
 
 class PointBlocks:
-    """Test points ordered by normal direction, then along a Morton curve, in blocks of BLOCK."""
+    """The test points in their culling-block tree, NaN-padded to whole blocks for the kernels."""
 
     def __init__(self, points_m: np.ndarray, normals: np.ndarray):
-        key = _normal_bin(normals) << np.uint64(30) | _morton(points_m)
-        self.order = np.argsort(key, kind="stable").astype(np.int32)
-        self.points = np.ascontiguousarray(points_m[self.order], float)
-        self.normals = np.ascontiguousarray(normals[self.order], float)
-        self.blocks = _block_bounds(self.points, self.normals, BLOCK)
-        self.supers = _block_bounds(self.points, self.normals, BLOCK * SUPER)
-        pad = len(self.blocks) * BLOCK - len(self.points)  # coordinate rows, NaN-padded to whole blocks
+        tree = BlockTree(points_m, normals)
+        self.order, self.points, self.normals, self.levels = tree.order, tree.points, tree.normals, tree.levels
+        self.blocks = tree.levels[0]
+        pad = len(self.blocks) * BLOCK - len(self.points)
         self.xyz = np.ascontiguousarray(np.concatenate([self.points, np.full((pad, 3), np.nan)]).T)
         self.nrm = np.ascontiguousarray(np.concatenate([self.normals, np.zeros((pad, 3))]).T)
+        self.level_count = np.array([len(level) for level in self.levels], np.int64)
+        self.level_first = np.concatenate([[0], np.cumsum(self.level_count)[:-1]]).astype(np.int64)
+        self._tree_key, self._tree_t = None, None
         self._lifted_key, self._lifted = None, self.points
 
-    def scan(self, camera: Camera, centres_m: np.ndarray, rotations: np.ndarray) -> Scan:
-        """Which points pass the image, depth and incidence tests from each camera."""
+    def scan(self, camera: Camera, centres_m: np.ndarray, rotations: np.ndarray, max_pairs: int = ALL_PAIRS) -> Scan:
+        """Which points pass the image, depth and incidence tests from each of the first cameras,
+        as many as keep the pairs within ``max_pairs`` (at least one, at most CAMERAS_PER_SCAN):
+        ``len(scan.centres)``."""
         cam, planes = _camera_arrays(camera)
-        centres = np.ascontiguousarray(centres_m, float)
-        bits = np.zeros((len(centres), len(self.blocks)), np.uint16)
-        supers = _with_incidence(self.supers, camera.max_incidence_rad)
-        blocks = _with_incidence(self.blocks, camera.max_incidence_rad)
-        counts = _scan(cam, planes, centres, np.ascontiguousarray(rotations, float), self.xyz, self.nrm,
-                       np.ascontiguousarray(supers.T), np.ascontiguousarray(blocks.T), bits)
-        offsets = np.zeros(len(centres) + 1, np.int64)
-        np.cumsum(counts, out=offsets[1:])
-        return Scan(centres=centres, bits=bits, offsets=offsets)
+        centres = np.ascontiguousarray(centres_m[:CAMERAS_PER_SCAN], float)
+        rotations = np.ascontiguousarray(rotations[:CAMERAS_PER_SCAN], float)
+        # blocks seen: at most one per pair; a scan that fills them ends early (the caller goes on).
+        # Pages of np.empty that the kernel never writes are never mapped.
+        capacity = len(self.blocks) + min(max_pairs, len(centres) * len(self.blocks), ENTRIES)
+        entry_block, entry_mask = np.empty(capacity, np.int32), np.empty(capacity, np.uint16)
+        entry_end, pair_end = np.zeros(len(centres) + 1, np.int64), np.zeros(len(centres) + 1, np.int64)
+        done, tested = _scan(cam, planes, centres, rotations, self.xyz, self.nrm,
+                             self._tree(camera.max_incidence_rad), self.level_first, self.level_count,
+                             max_pairs, entry_block, entry_mask, entry_end[1:], pair_end[1:])
+        return Scan(centres=centres[:done], entry_block=entry_block, entry_mask=entry_mask,
+                    entry_offsets=entry_end[:done + 1], offsets=pair_end[:done + 1], tested=int(tested))
+
+    def _tree(self, max_incidence_rad: float) -> np.ndarray:
+        """Every level's bounds as ``_group_mask`` reads them, one column per node (cached)."""
+        if self._tree_key != max_incidence_rad:
+            rows = np.concatenate([_with_incidence(level, max_incidence_rad) for level in self.levels])
+            self._tree_t, self._tree_key = np.ascontiguousarray(rows.T), max_incidence_rad
+        return self._tree_t
 
     def emit(self, scan: Scan, first: int, last: int, rays: "RayBuffer", pj: np.ndarray,
              lift_m: float = 0.0, shift_m: np.ndarray | None = None) -> int:
@@ -216,8 +246,9 @@ class PointBlocks:
         along its normal and end that far short of the camera, in a frame shifted by ``shift_m``."""
         n = int(scan.offsets[last] - scan.offsets[first])
         shift = np.zeros(3) if shift_m is None else np.asarray(shift_m, float)
-        _emit(scan.centres, self.lifted(lift_m, shift), self.order, scan.bits, scan.offsets, first, last,
-              shift, float(lift_m), pj, rays.origins, rays.directions, rays.lengths)
+        _emit(scan.centres, self.lifted(lift_m, shift), self.order, scan.entry_block, scan.entry_mask,
+              scan.entry_offsets, scan.offsets, first, last, shift, float(lift_m), pj, rays.origins,
+              rays.directions, rays.lengths)
         return n
 
     def lifted(self, lift_m: float, shift: np.ndarray) -> np.ndarray:
@@ -233,10 +264,17 @@ class PointBlocks:
         """All at once: ``offsets`` (v+1,) the range of each viewpoint's pairs, ``points``
         (int32, the caller's indices), and their occlusion rays as float32 (origins shifted by
         ``shift_m``, unit directions, lengths)."""
-        scan = self.scan(camera, centres_m, rotations)
-        points, rays = np.empty(scan.total, np.int32), RayBuffer(scan.total)
-        self.emit(scan, 0, len(scan.centres), rays, points, lift_m, shift_m)
-        return scan.offsets, points, (rays.origins, rays.directions, rays.lengths)
+        offsets, points, rays, first = [np.zeros(1, np.int64)], [np.zeros(0, np.int32)], [], 0
+        while first < len(centres_m):
+            scan = self.scan(camera, centres_m[first:], rotations[first:])
+            pj, buffer = np.empty(scan.total, np.int32), RayBuffer(scan.total)
+            self.emit(scan, 0, len(scan.centres), buffer, pj, lift_m, shift_m)
+            offsets.append(scan.offsets[1:] + offsets[-1][-1])
+            points.append(pj)
+            rays.append(buffer.head(scan.total))
+            first += len(scan.centres)
+        rays = [np.concatenate([r[k] for r in rays]) if rays else RayBuffer(0).head(0)[k] for k in range(3)]
+        return np.concatenate(offsets), np.concatenate(points), tuple(rays)
 
 
 class RayBuffer:
@@ -262,31 +300,6 @@ def _with_incidence(blocks: np.ndarray, max_incidence_rad: float) -> np.ndarray:
                                                  blocks[:, 8], slack]))
 
 
-@numba.njit(cache=True)
-def _block_bounds(points: np.ndarray, normals: np.ndarray, size: int) -> np.ndarray:
-    """(b, 9) for each run of ``size`` points: sphere centre (3), radius, normal-cone axis (3),
-    cone half-angle (rad), lowest p . axis over its points."""
-    n_blocks = -(-len(points) // size)
-    out = np.empty((n_blocks, 9))
-    for b in range(n_blocks):
-        p, n = points[b * size:(b + 1) * size], normals[b * size:(b + 1) * size]
-        for a in range(3):
-            out[b, a] = 0.5 * (p[:, a].min() + p[:, a].max())
-            out[b, 4 + a] = n[:, a].sum()
-        out[b, 3] = math.sqrt(((p - out[b, :3]) ** 2).sum(axis=1).max()) + 1e-9
-        norm = math.sqrt((out[b, 4:7] ** 2).sum())
-        if norm < 1e-9:  # normals cancel out: any direction
-            out[b, 4:7] = (0.0, 0.0, 1.0)
-            out[b, 7] = math.pi
-        else:
-            out[b, 4:7] /= norm
-            cosines = n @ out[b, 4:7]
-            out[b, 7] = math.acos(min(1.0, max(-1.0, cosines.min())))
-        out[b, 7] += 1e-9
-        out[b, 8] = (p @ out[b, 4:7]).min()
-    return out
-
-
 def _camera_arrays(camera: Camera) -> tuple[np.ndarray, np.ndarray]:
     cam = np.array([camera.fx_px, camera.fy_px, camera.cx_px, camera.cy_px, camera.width_px,
                     camera.height_px, camera.depth_min_m, camera.depth_max_m,
@@ -297,30 +310,3 @@ def _camera_arrays(camera: Camera) -> tuple[np.ndarray, np.ndarray]:
                     [0.0, 1.0, camera.cy_px / camera.fy_px],
                     [0.0, -1.0, (camera.height_px - camera.cy_px) / camera.fy_px]])
     return cam, raw / np.linalg.norm(raw, axis=1, keepdims=True)
-
-
-def _normal_bin(normals: np.ndarray) -> np.ndarray:
-    """One of 6 x 16 direction bins: dominant axis and sign, then a 4 x 4 grid on that cube face."""
-    major = np.argmax(np.abs(normals), axis=1)
-    sign = np.take_along_axis(normals, major[:, None], axis=1)[:, 0] > 0
-    face = major * 2 + sign
-    rows = np.arange(len(normals))
-    others = np.stack([normals[rows, (major + 1) % 3], normals[rows, (major + 2) % 3]], axis=1)
-    ratio = others / np.maximum(np.abs(normals[rows, major]), 1e-12)[:, None]
-    cell = np.clip(((ratio + 1.0) * 2.0).astype(int), 0, 3)
-    return (face * 16 + cell[:, 0] * 4 + cell[:, 1]).astype(np.uint64)
-
-
-@numba.njit(cache=True)
-def _morton(points: np.ndarray) -> np.ndarray:
-    """Interleaved bits of the 10-bit grid coordinates of each point in the points' bounds."""
-    lo = np.array([points[:, a].min() for a in range(3)])
-    span = np.array([max(points[:, a].max() - lo[a], 1e-12) for a in range(3)])
-    code = np.zeros(len(points), np.uint64)
-    for i in range(len(points)):
-        for axis in range(3):
-            cell = np.uint64((points[i, axis] - lo[axis]) / span[axis] * 1023)
-            for bit in range(10):
-                code[i] |= ((cell >> np.uint64(bit)) & np.uint64(1)) << np.uint64(3 * bit + axis)
-    return code
-

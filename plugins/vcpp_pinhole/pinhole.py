@@ -19,6 +19,7 @@ from vcpp_pinhole.frustum import frustum_pairs
 from vcpp_pinhole.casting import cast_batches, worker_count
 from vcpp_pinhole.csr_jit import clear_csr
 from vcpp_pinhole.frustum_jit import PointBlocks, RayBuffer
+from vcpp_pinhole.jit_notice import compile_notice
 from vcpp_pinhole.occlusion import Occluders
 
 SHRINK = 0.02  # vertices are pulled this far toward the centroid so shared edges do not self-occlude
@@ -56,24 +57,23 @@ class PinholeVisibility(StageBase):
     def compute(self, scene: Scene, patches: Patches, camera: Camera, viewpoints: Viewpoints,
                 ctx: StageContext) -> sp.csr_matrix:
         points, owner, blocks, occluders = self._prepared(scene, patches)
-        step = max(1, self.options.chunk_pairs // max(1, len(points)))
-        if blocks is not None:  # the kernel's memory grows with the pairs found, not those tested
-            step = max(step, 20_000)
         need = 1 if self.options.test == "centre" else 3
-        parts = []
-        with ctx.progress.bar(len(viewpoints), "visibility") as bar:
-            for start in range(0, len(viewpoints), step):
-                stop = min(start + step, len(viewpoints))
-                centres, rotations = viewpoints.positions_m[start:stop], viewpoints.rotations[start:stop]
+        parts, start = [], 0
+        with ctx.progress.bar(len(viewpoints), "visibility") as bar, compile_notice():
+            while start < len(viewpoints):  # chunks of at most chunk_pairs pairs (or one viewpoint)
+                centres, rotations = viewpoints.positions_m[start:], viewpoints.rotations[start:]
                 if blocks is not None:
                     offsets, pj, hits = self._cast_jit(camera, centres, rotations, blocks, occluders)
                 else:
-                    offsets, pj, hits = self._cast_numpy(camera, centres, rotations, points, owner, patches,
-                                                         occluders)
+                    step = max(1, self.options.chunk_pairs // max(1, len(points)))
+                    offsets, pj, hits = self._cast_numpy(camera, centres[:step], rotations[:step], points, owner,
+                                                         patches, occluders)
+                stop = start + len(offsets) - 1
                 indptr, indices = clear_csr(offsets, pj, hits, owner, len(patches), need)
                 parts.append(sp.csr_matrix((np.ones(len(indices), bool), indices, indptr),
                                            shape=(stop - start, len(patches))))
                 bar.update(stop - start)
+                start = stop
         if not parts:
             return sp.csr_matrix((0, len(patches)), dtype=bool)
         matrix = parts[0] if len(parts) == 1 else sp.vstack(parts, format="csr")
@@ -98,10 +98,11 @@ class PinholeVisibility(StageBase):
         return points, np.repeat(np.arange(len(patches), dtype=np.int32), 3)
 
     def _cast_jit(self, camera, centres, rotations, blocks: PointBlocks, occluders: Occluders | None):
-        """Compiled tests, then the occlusion rays in cache-sized batches on worker threads, each
-        through its own reused buffer: (offsets per viewpoint, test point of each pair, Embree's
-        answer per pair)."""
-        scan = blocks.scan(camera, centres, rotations)
+        """Compiled tests for the first viewpoints, as many as keep their pairs within
+        ``chunk_pairs`` (the tree walk's memory grows with the pairs found, not those tested),
+        then their occlusion rays in cache-sized batches on worker threads, each through its own
+        reused buffer: (offsets per viewpoint, test point of each pair, Embree's answer per pair)."""
+        scan = blocks.scan(camera, centres, rotations, self.options.chunk_pairs)
         size = max(RAY_BATCH, int(np.diff(scan.offsets).max(initial=0)))
         workers = worker_count(scan, RAY_BATCH)
         self._rays = [b for b in self._rays if len(b) >= size][:workers]

@@ -136,3 +136,58 @@ def test_casting_on_several_threads_gives_the_one_thread_answer(small):
         pinhole.RAY_BATCH = before
         numba.set_num_threads(threads)
     assert one.nnz > 0 and (one != several).nnz == 0
+
+
+def _row_of_boxes(buildings):
+    """``buildings`` 20 x 30 x 15 m boxes 10 m apart with patches of ~2 m, and cameras 12 m off
+    their faces looking at them."""
+    boxes = [trimesh.creation.box(extents=[20.0, 30.0, 15.0]) for _ in range(buildings)]
+    for i, box in enumerate(boxes):
+        box.apply_translation([30.0 * i, 0.0, 7.5])
+    mesh = trimesh.util.concatenate(boxes)
+    keep = mesh.face_normals[:, 2] > -0.5  # no floors
+    sub = trimesh.Trimesh(mesh.vertices, mesh.faces[keep], process=False).subdivide().subdivide().subdivide()
+    tri, n = sub.triangles, sub.face_normals
+    patches = Patches(triangles_m=tri, normals=n, part=np.zeros(len(tri), int))
+    scene = Scene(targets=tuple(boxes), obstacles=(), ground_z_m=0.0)
+    rng = np.random.default_rng(5)
+    pick = rng.choice(len(tri), 60 * buildings, replace=False)
+    eyes = patches.centers_m[pick] + 12.0 * n[pick] + rng.normal(0.0, 1.0, (len(pick), 3))
+    return scene, patches, Viewpoints.looking(eyes, -n[pick] + rng.normal(0.0, 0.2, (len(pick), 3)))
+
+
+CAMERA_01 = Camera.from_35mm(width_px=3000, height_px=2000, focal_35mm_mm=20.0, depth_min_m=1.0, depth_max_m=30.0,
+                             max_incidence_rad=math.radians(80.0))
+
+
+def test_small_chunks_give_the_one_chunk_and_the_numpy_matrix():
+    scene, patches, vps = _row_of_boxes(6)
+    whole = instantiate(PinholeVisibility).compute(scene, patches, CAMERA_01, vps, context())
+    chunked = instantiate(PinholeVisibility, {"chunk_pairs": 1000}).compute(scene, patches, CAMERA_01, vps, context())
+    plain = instantiate(PinholeVisibility, {"backend": "numpy", "chunk_pairs": 20_000}).compute(
+        scene, patches, CAMERA_01, vps, context())
+    assert whole.nnz > 20 * 1000  # so 1,000-pair chunks do cut the viewpoints into many runs
+    assert (whole != chunked).nnz == 0 and (whole != plain).nnz == 0
+
+
+def test_a_scan_stops_at_its_pair_budget_on_a_camera_boundary():
+    scene, patches, vps = _row_of_boxes(3)
+    blocks = PointBlocks(patches.centers_m, patches.normals)
+    whole = blocks.scan(CAMERA_01, vps.positions_m, vps.rotations)
+    part = blocks.scan(CAMERA_01, vps.positions_m, vps.rotations, max_pairs=500)
+    done = len(part.centres)
+    assert 1 <= done < len(vps) and part.total <= 500 < whole.offsets[done + 1]
+    assert np.array_equal(part.offsets, whole.offsets[:done + 1])
+
+
+def test_the_tree_walk_visits_the_blocks_near_the_camera_not_all():
+    scene, patches, vps = _row_of_boxes(32)
+    blocks = PointBlocks(patches.centers_m, patches.normals)
+    near_first = np.flatnonzero(vps.positions_m[:, 0] < 20.0)[:20]  # cameras at the row's first building
+    scan = blocks.scan(CAMERA_01, vps.positions_m[near_first], vps.rotations[near_first])
+    assert scan.total > 0 and scan.tested / len(near_first) < len(blocks.blocks) / 10
+    offsets, found, _ = blocks.pairs(CAMERA_01, vps.positions_m[near_first], vps.rotations[near_first])
+    vi, pj = frustum_pairs(CAMERA_01, vps.positions_m[near_first], vps.rotations[near_first], patches.centers_m,
+                           patches.normals, np.arange(len(patches)))
+    got = {(i, int(p)) for i in range(len(near_first)) for p in found[offsets[i]:offsets[i + 1]]}
+    assert got == set(zip(vi.tolist(), pj.tolist()))

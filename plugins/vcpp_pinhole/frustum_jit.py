@@ -20,6 +20,9 @@ from vcpp.model.camera import Camera
 
 from vcpp_pinhole.block_tree import BLOCK, FAN, BlockTree
 
+# numba's thread count is the callers' (casting.py); reading it loads a threading layer: prefer
+# OpenMP, as the TBB found here is too old and warns.
+numba.config.THREADING_LAYER_PRIORITY = ["omp", "workqueue", "tbb"]
 ALL_PAIRS = 2**62  # a pair budget that never stops a scan
 ENTRIES = 4_000_000  # at most this many blocks seen (+ one camera's worth) per scan, 6 B each
 CAMERAS_PER_SCAN = 65536  # a scan's per-camera arrays stay small however many cameras remain

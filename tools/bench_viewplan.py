@@ -19,6 +19,7 @@ import argparse
 import dataclasses
 import json
 import math
+import os
 import sys
 import time
 from pathlib import Path
@@ -35,7 +36,7 @@ from vcpp.plugins import load_plugins
 from vcpp.stages import CoverProblem, SamplingProblem
 
 ROOT = Path(__file__).resolve().parents[1]
-DATA = ROOT.parent / "shared" / "data"
+DATA = Path(os.environ.get("VCPP_DATA", ROOT.parent / "shared" / "data"))  # a worktree sets it
 BUNNY = DATA / "meshes" / "bunny_3k_derived.ply"
 FOOTPRINTS = ROOT / "missions" / "14_footprints.geojson"
 PLUGINS = load_plugins()
@@ -83,9 +84,35 @@ def camera_k(incidence_deg, depth):
 
 # -- one run: sample (with rounds), visibility, every solver ------------------------------------------
 
-def run_cell(scene, patches, camera, req, sampler, solver_specs, platform_opts, seed):
+def run_cell(scene, patches, camera, req, sampler, solver_specs, platform_opts, seed, cache=None):
     """One seed of one cell. ``sampler``: a sampler stage, or a (name, options) spec; an instance
-    reused across seeds keeps its seed-independent voxel grids and medial object."""
+    reused across seeds keeps its seed-independent voxel grids and medial object. ``cache``: an
+    .npz path holding this run's candidates and visibility (written on the first run, read after,
+    so that solvers can be re-run on the very same instances)."""
+    if cache is not None and Path(cache).exists():
+        cands, vis, t_sample, t_vis = load_instance(cache)
+    else:
+        cands, vis, t_sample, t_vis = sample_instance(scene, patches, camera, req, sampler, platform_opts, seed)
+        if cache is not None:
+            save_instance(cache, cands, vis, t_sample, t_vis)
+    out = {"candidates": len(cands), "sampler_s": t_sample, "visibility_s": t_vis,
+           "seeable": float(Coverage.of(vis, np.arange(len(cands)), req).covered_ratio), "solvers": {}}
+    for label, (sname, sopts) in solver_specs.items():
+        t, cpu = time.perf_counter(), time.process_time()
+        sel = stage("solvers", sname, sopts).solve(
+            CoverProblem(visibility=vis, requirement=req, candidates=cands), testing.context(seed))
+        cov = Coverage.of(vis, sel.chosen, req)
+        out["solvers"][label] = {
+            "n": len(sel.chosen), "delta": cov.covered_ratio, "met": bool(cov.met),
+            "status": sel.status, "lb": sel.lower_bound, "time_s": time.perf_counter() - t,
+            "cpu_s": time.process_time() - cpu, "load_1min": os.getloadavg()[0],
+            "components": sel.info.get("components")}
+    return out
+
+
+def sample_instance(scene, patches, camera, req, sampler, platform_opts, seed):
+    """(candidates, visibility, sampler s, visibility s): the sampler's refinement rounds, each
+    solved by greedy as in the thesis."""
     platform = stage("platforms", "multirotor", platform_opts)
     problem = SamplingProblem(scene=scene, patches=patches, camera=camera, requirement=req,
                               admissible=lambda p: platform.admissible(scene, p))
@@ -109,18 +136,24 @@ def run_cell(scene, patches, camera, req, sampler, solver_specs, platform_opts, 
         if not short.any():
             break
         problem = dataclasses.replace(problem, focus=short.astype(float), round_index=r + 1)
-    out = {"candidates": len(cands), "sampler_s": t_sample, "visibility_s": t_vis,
-           "seeable": float(Coverage.of(vis, np.arange(len(cands)), req).covered_ratio), "solvers": {}}
-    for label, (sname, sopts) in solver_specs.items():
-        t = time.perf_counter()
-        sel = stage("solvers", sname, sopts).solve(
-            CoverProblem(visibility=vis, requirement=req, candidates=cands), testing.context(seed))
-        cov = Coverage.of(vis, sel.chosen, req)
-        out["solvers"][label] = {
-            "n": len(sel.chosen), "delta": cov.covered_ratio, "met": bool(cov.met),
-            "status": sel.status, "lb": sel.lower_bound, "time_s": time.perf_counter() - t,
-            "components": sel.info.get("components")}
-    return out
+    return cands, vis, t_sample, t_vis
+
+
+def save_instance(path, cands, vis, t_sample, t_vis) -> None:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    vis = sp.csr_matrix(vis)
+    tmp = path.with_name(f".{path.stem}.tmp.npz")
+    np.savez_compressed(tmp, positions_m=cands.positions_m, rotations=cands.rotations, indptr=vis.indptr,
+                        indices=vis.indices, shape=np.array(vis.shape), seconds=np.array([t_sample, t_vis]))
+    tmp.replace(path)  # all or nothing
+
+
+def load_instance(path):
+    z = np.load(path)
+    vis = sp.csr_matrix((np.ones(len(z["indices"]), bool), z["indices"], z["indptr"]), shape=tuple(z["shape"]))
+    cands = Viewpoints(positions_m=z["positions_m"], rotations=z["rotations"])
+    return cands, vis, float(z["seconds"][0]), float(z["seconds"][1])
 
 
 # -- the four experiments ---------------------------------------------------------------------------
@@ -190,22 +223,29 @@ ILP_TIME_S = {"4.9": 5.0}
 sweep has 24 cells x 3 samplers x 10 seeds."""
 
 
-def run_table(table, seeds, quick, ilp_time, log, done=frozenset()):
+LP_ROUND_S = 10.0
+"""Time limit of the `lp-round` heuristic in every cell."""
+
+
+def run_table(table, seeds, quick, ilp_time, log, done=frozenset(), instances_dir=None, solvers_only=None):
     """Seed-major: every cell and sampler gets seed 0 before any gets seed 1, so a run cut short
     still covers the whole design. Sampler instances persist across seeds (their voxel grids and
     medial object do not depend on the seed; results are the same as with fresh instances)."""
     results = []
     grid = list(cells(table, quick))
     instances = {}
-    for seed in range(seeds):
+    for seed in (range(seeds) if isinstance(seeds, int) else seeds):
         for label, scene, pts, cam, req, samplers, solvers, plat in grid:
-            with_ilp = {**solvers, "ilp": ("ilp", {"time_limit_s": ilp_time})}
+            with_ilp = {**solvers, "lp-round": ("lp-round", {"time_limit_s": LP_ROUND_S}),
+                        "ilp": ("ilp", {"time_limit_s": ilp_time})}
             for sname, (kind, opts) in samplers.items():
                 if (table, label, sname, seed) in done:
                     continue
                 if (label, sname) not in instances:
                     instances[label, sname] = stage("samplers", kind, opts)
-                r = run_cell(scene, pts, cam, req, instances[label, sname], with_ilp, plat, seed)
+                specs = with_ilp if solvers_only is None else {k: v for k, v in with_ilp.items() if k in solvers_only}
+                cache = None if instances_dir is None else Path(instances_dir) / instance_name(table, label, sname, seed, quick)
+                r = run_cell(scene, pts, cam, req, instances[label, sname], specs, plat, seed, cache)
                 r.update(table=table, cell=label, sampler=sname, seed=seed, patches=len(pts), ilp_limit_s=ilp_time)
                 results.append(r)
                 log.write(json.dumps(r) + "\n")
@@ -214,6 +254,11 @@ def run_table(table, seeds, quick, ilp_time, log, done=frozenset()):
                 print(f"[{table}] {label} {sname} seed {seed}: {r['candidates']} cands, {brief}",
                       file=sys.stderr, flush=True)
     return results
+
+
+def instance_name(table, cell, sampler, seed, quick) -> str:
+    slug = "".join(ch if ch.isalnum() else "_" for ch in cell)
+    return f"{'quick_' if quick else ''}{table}_{slug}_{sampler}_{seed}.npz"
 
 
 # -- summary ----------------------------------------------------------------------------------------
@@ -413,6 +458,10 @@ def main(argv=None) -> int:
     ap.add_argument("--markdown", type=Path, default=None)
     ap.add_argument("--resume", action="store_true", help="keep the runs already in --json, do the rest")
     ap.add_argument("--summarise", type=Path, nargs="*", default=None, help="only summarise JSONL files")
+    ap.add_argument("--instances", type=Path, default=None,
+                    help="directory caching each run's candidates and visibility (.npz)")
+    ap.add_argument("--solvers", default=None, help="comma-separated solver labels to run (default: all)")
+    ap.add_argument("--interleave", action="store_true", help="every table's seed s before any seed s + 1")
     ap.add_argument("--decoder", action="store_true", help="only time RKGA generations (2,000 x 3,000 x 2,500)")
     args = ap.parse_args(argv)
     if args.decoder:
@@ -427,10 +476,14 @@ def main(argv=None) -> int:
             results = [json.loads(line) for line in args.json.read_text().splitlines() if line.strip()]
         done = frozenset((r["table"], r["cell"], r["sampler"], r["seed"]) for r in results)
         with args.json.open("a" if args.resume else "w") as log:
-            for table in (t.strip() for t in args.tables.split(",")):
-                seeds = min(args.seeds or 10, 2) if args.quick else (args.seeds or 10)
+            seeds = min(args.seeds or 10, 2) if args.quick else (args.seeds or 10)
+            tables = [t.strip() for t in args.tables.split(",")]
+            # --interleave: seed-major across tables too, so a run cut short covers every table
+            plan = [(t, [s]) for s in range(seeds) for t in tables] if args.interleave else [(t, seeds) for t in tables]
+            only = None if args.solvers is None else {x.strip() for x in args.solvers.split(",") if x.strip()}
+            for table, which in plan:
                 ilp_time = args.ilp_time or (default_ilp if args.quick else ILP_TIME_S.get(table, default_ilp))
-                results += run_table(table, seeds, args.quick, ilp_time, log, done)
+                results += run_table(table, which, args.quick, ilp_time, log, done, args.instances, only)
     text = summarise(results)
     print(text)
     if args.markdown:

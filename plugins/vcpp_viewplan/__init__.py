@@ -1,5 +1,5 @@
 """View planning as in the thesis, and better: dilation and medial-object samplers; RKGA, exact
-(HiGHS), connected-greedy and connected exact (lazy cuts) set-cover solvers."""
+(HiGHS), LP rounding, connected-greedy and connected exact (lazy cuts) set-cover solvers."""
 
 import vcpp
 
@@ -14,5 +14,6 @@ def vcpp_register_samplers(register):
 def vcpp_register_solvers(register):
     register.lazy("rkga", "vcpp_viewplan.rkga_solver:RkgaSolver")
     register.lazy("ilp", "vcpp_viewplan.ilp_solver:IlpSolver")
+    register.lazy("lp-round", "vcpp_viewplan.lp_round:LpRoundSolver")
     register.lazy("connected-greedy", "vcpp_viewplan.connected_greedy:ConnectedGreedySolver")
     register.lazy("connected-ilp", "vcpp_viewplan.connected_ilp:ConnectedIlpSolver")

@@ -113,19 +113,25 @@ def new_highs() -> highspy.Highs:
     return h
 
 
-def lp_bound(lp: highspy.HighsLp, time_limit_s: float) -> float:
-    """ceil of the LP relaxation's optimum: a valid lower bound on the cover size (0 when the LP
-    does not finish in time)."""
+def lp_relaxation(lp: highspy.HighsLp, time_limit_s: float) -> tuple[float | None, np.ndarray | None]:
+    """(optimum, column values) of the LP relaxation (x in [0, 1]); (None, None) when it does not
+    finish in time."""
     h = new_highs()
     h.setOptionValue("time_limit", float(time_limit_s))
     h.setOptionValue("threads", 1)
     h.setOptionValue("solve_relaxation", True)
-    h.setOptionValue("solver", "ipm")
     h.passModel(lp)
     h.run()
     if h.modelStatusToString(h.getModelStatus()) != "Optimal":
-        return 0.0
-    return float(np.ceil(h.getInfo().objective_function_value - 1e-6))
+        return None, None
+    return float(h.getInfo().objective_function_value), np.asarray(h.getSolution().col_value)
+
+
+def lp_bound(lp: highspy.HighsLp, time_limit_s: float) -> float:
+    """ceil of the LP relaxation's optimum: a valid lower bound on the cover size (0 when the LP
+    does not finish in time)."""
+    value, _ = lp_relaxation(lp, time_limit_s)
+    return 0.0 if value is None else float(np.ceil(value - 1e-6))
 
 
 def solve_guarded(lp: highspy.HighsLp, n_x: int, warm: np.ndarray | None, time_limit_s: float,
@@ -156,6 +162,12 @@ def solve_guarded(lp: highspy.HighsLp, n_x: int, warm: np.ndarray | None, time_l
     elif out.status == "optimal":
         out.status = "feasible"
     return out
+
+
+def run_mip(lp, n_x: int, warm: np.ndarray | None, time_limit_s: float, ipm_root: bool = False,
+            threads: int = 1) -> MipOutcome:
+    """One guarded HiGHS solve (presolve on unless ``warm`` is given)."""
+    return _run(lp, n_x, warm, time_limit_s, ipm_root, threads)[0]
 
 
 def _run(lp, n_x: int, warm: np.ndarray | None, time_limit_s: float, ipm_root: bool, threads: int,

@@ -1,4 +1,4 @@
-"""`ilp` solver: exact minimum-cardinality multi-cover / partial cover with HiGHS, warm-started from greedy."""
+"""`ilp` solver: exact minimum-cardinality multi-cover / partial cover with HiGHS, its incumbent from `lp-round`."""
 
 from __future__ import annotations
 
@@ -13,17 +13,26 @@ from vcpp.stages.base import StageBase, StageContext
 from vcpp.stages.solver import CoverProblem, Selection
 
 from vcpp_viewplan.cover import CoverTarget, as_csr, prune
-from vcpp_viewplan.highs_cover import cover_model, solve_guarded, warm_values
+from vcpp_viewplan.highs_cover import cover_model, run_mip
+from vcpp_viewplan.lp_round import lp_round
 from vcpp_viewplan.warm import greedy_start
 
 
 class IlpSolver(StageBase):
     """min sum x s.t. every needed patch is seen gamma times (indicator variables for delta < 1).
 
-    ``Selection.status``: "optimal" (proved), "timeout" (the time limit ended the search; the
-    incumbent is feasible), "feasible" (stopped otherwise), "infeasible" (too few patches are
-    coverable: the cover is then optimal for the coverable ones). ``objective`` is the incumbent's size,
-    ``lower_bound`` HiGHS's proved bound, so ``gap`` is the remaining optimality gap.
+    First the `lp-round` heuristic (greedy, LP relaxation, restricted MIP, local search) for up to
+    ``heuristic_share`` of the time; a cover reaching the LP bound is optimal and ends the solve.
+    Otherwise HiGHS solves the full MIP with presolve on and no warm start (HiGHS 1.16 maps some
+    starts into the presolved model wrongly, and a start with presolve off made it 17-25 % worse
+    at 10-30 s on Table 3.3's cells); the answer is the smaller of its cover and the heuristic's,
+    judged by the vectors themselves, so never larger than greedy's.
+
+    ``Selection.status``: "optimal" (the cover's size equals the proved bound), "timeout" (the
+    time limit ended the search with a gap), "feasible" (stopped otherwise, with a gap),
+    "infeasible" (too few patches are coverable: the cover is then for the coverable ones).
+    ``lower_bound`` is the larger of the LP bound and HiGHS's dual bound, so ``gap`` is the
+    remaining optimality gap.
     """
 
     name: ClassVar[str] = "ilp"
@@ -33,37 +42,44 @@ class IlpSolver(StageBase):
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
         time_limit_s: float = 60.0
-        ipm_root: bool = True
+        heuristic_share: float = 0.4
+        ipm_root: bool = False
         threads: int = 1
-        warm_start: bool = True
 
         def __post_init__(self) -> None:
             if not self.time_limit_s > 0:
                 raise ValueError(f"time_limit_s: must be > 0, got {self.time_limit_s}")
+            if not 0.0 < self.heuristic_share < 1.0:
+                raise ValueError(f"heuristic_share: must be in (0, 1), got {self.heuristic_share}")
             if self.threads < 1:
                 raise ValueError(f"threads: must be >= 1, got {self.threads}")
 
     def solve(self, problem: CoverProblem, ctx: StageContext) -> Selection:
         start = time.perf_counter()
+        o = self.options
         vis = as_csr(problem.visibility)
         target = CoverTarget.of(vis, problem.requirement)
         if target.needed == 0:
             return Selection(chosen=np.zeros(0, int), status="optimal", objective=0.0, lower_bound=0.0)
         seed, seed_from = greedy_start(problem, ctx, target)
         seed = prune(vis, seed, target)
-        lp = cover_model(vis, target)
-        # without a warm start HiGHS keeps presolve; greedy stays the fallback either way
-        warm = warm_values(vis, target, seed, lp.num_col_) if self.options.warm_start else None
-        out = solve_guarded(lp, vis.shape[0], warm, self.options.time_limit_s,
-                            ipm_root=self.options.ipm_root, threads=self.options.threads)
-        chosen = out.chosen if target.met(vis, out.chosen) else seed
+        heur = lp_round(vis, target, seed, o.heuristic_share * o.time_limit_s, ctx.child_rng())
+        chosen, bound, info = heur.chosen, heur.lp_bound, {"model_status": "not run", "improvements": 0}
+        status = "optimal" if len(chosen) <= bound else "timeout"
+        left = o.time_limit_s - (time.perf_counter() - start)
+        if status != "optimal" and left > 0.2:
+            out = run_mip(cover_model(vis, target), vis.shape[0], None, left, ipm_root=o.ipm_root, threads=o.threads)
+            bound = max(bound, out.lower_bound)  # HiGHS's dual bound (ceil), valid with or without its cover
+            if len(out.chosen) and len(out.chosen) < len(chosen) and target.met(vis, out.chosen):
+                chosen = out.chosen
+            status = "optimal" if len(chosen) <= bound else ("timeout" if out.status == "timeout" else "feasible")
+            info = {"model_status": out.model_status, "improvements": out.improvements,
+                    "abandoned": out.abandoned, "mip_n": int(len(out.chosen)), **out.info}
         return Selection(
-            chosen=chosen, status="infeasible" if target.capped else out.status,
-            objective=float(len(chosen)),
-            lower_bound=float(out.lower_bound),
-            info={
-                "warm_start": seed_from, "warm_start_n": int(len(seed)), "model_status": out.model_status,
-                "improvements": out.improvements, "abandoned": out.abandoned, **out.info,
-                "requirement_capped": target.capped, "time_s": time.perf_counter() - start,
-            },
+            chosen=chosen, status="infeasible" if target.capped else status,
+            objective=float(len(chosen)), lower_bound=float(min(bound, len(chosen))),
+            info={"warm_start": seed_from, "warm_start_n": int(len(seed)), "heuristic_n": int(len(heur.chosen)),
+                  "lp_value": heur.lp_value, "lp_bound": heur.lp_bound, **info,
+                  "requirement_capped": target.capped, "time_s": time.perf_counter() - start},
         )
+

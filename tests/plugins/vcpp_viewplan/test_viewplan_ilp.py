@@ -79,3 +79,24 @@ def test_warm_start_never_hides_the_true_optimum(small, kit):
     optimum = round(sum(h.getSolution().col_value))
     sel = IlpSolver().solve(kit.problem(small.visibility, small.requirement), kit.ctx())
     assert len(sel.chosen) == optimum and sel.status == "optimal" and sel.lower_bound == optimum
+
+
+@pytest.mark.parametrize("limit_s", [0.3, 2.0])
+def test_optimal_reported_only_when_it_is_and_never_above_greedy(kit, plugins, limit_s):
+    """Short limits too: whatever stops the search, "optimal" means the brute-force optimum, the
+    bound never exceeds it and the cover is never larger than greedy's."""
+    rng = np.random.default_rng(int(limit_s * 10))
+    for trial in range(6):
+        vis = rng.random((11, 18)) < 0.28
+        req = Requirement(multiplicity=1 + trial % 2, ratio=0.9 if trial % 3 else 1.0)
+        gamma = req.multiplicity
+        needed = min(req.patches_needed(18), int((vis.sum(axis=0) >= gamma).sum()))
+        best = kit.brute_force_min(vis, gamma, needed)
+        prob = kit.problem(vis, req)
+        sel = IlpSolver(IlpSolver.Options(time_limit_s=limit_s)).solve(prob, kit.ctx())
+        greedy = plugins.solvers.get("greedy")().solve(prob, kit.ctx())
+        assert len(sel.chosen) <= len(greedy.chosen)
+        assert sel.lower_bound <= best <= len(sel.chosen)
+        if sel.status == "optimal":
+            assert len(sel.chosen) == best
+        assert ((vis[sel.chosen].sum(axis=0) >= gamma).sum()) >= needed

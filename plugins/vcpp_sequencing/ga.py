@@ -16,7 +16,7 @@ import numpy as np
 from vcpp.rkga import RkgaConfig, keys_for_order, minimise
 from vcpp_sequencing import decoders
 from vcpp_sequencing.instance import Instance
-from vcpp_sequencing.lkh import best_members
+from vcpp_sequencing.lkh import best_members, tsp_order
 from vcpp_sequencing.swap import swap_improve
 
 
@@ -53,11 +53,45 @@ def lazy_rounds(inst: Instance, rounds: int, search: Search) -> Found:
     return found
 
 
+LKH_POLISH_TRIALS = 50
+"""LKH-3 trials for the per-generation tour of the batch's best chromosome (tens of nodes: ms)."""
+
+
+def lkh_reorder(keys: np.ndarray, genes: np.ndarray, nodes: np.ndarray, matrix: np.ndarray) -> np.ndarray:
+    """``keys`` with the values of ``genes`` (in their decoded order) permuted so that they decode
+    in the order of LKH-3's tour through ``nodes`` (Lamarckian: the set is kept, its order
+    becomes LKH's)."""
+    if len(nodes) < 3:
+        return keys
+    sub = np.r_[nodes, -1]
+    order = tsp_order(matrix[np.ix_(sub, sub)], max_trials=LKH_POLISH_TRIALS)
+    out = keys.copy()
+    out[genes[order]] = np.sort(keys[genes])
+    return out
+
+
 def sctsp(inst: Instance, config: RkgaConfig, rounds: int, rng: np.random.Generator,
           node_of: np.ndarray, initial: np.ndarray | None = None) -> Found:
-    """Alg. 5: keys in [0, 1) over all candidates, fixed node per candidate."""
+    """Alg. 5: keys in [0, 1) over all candidates, fixed node per candidate. Each batch's best
+    chromosome gets LKH-3's order of the viewpoints it selects (Lamarckian, kept if better): the
+    key order alone judges a set by a poor tour of it."""
+    def decode(keys):
+        return decoders.decode_sctsp(keys, inst.coverage, node_of, inst.costs.matrix, inst.inspection_s)
+
     def fitness(keys):
-        return decoders.decode_sctsp(keys, inst.coverage, node_of, inst.costs.matrix, inst.inspection_s).costs
+        dec = decode(keys)
+        costs = dec.costs.copy()
+        i = int(np.argmin(costs))
+        genes, nodes = dec.visit(i)
+        if len(nodes) < 3:
+            return costs
+        new_keys = keys.copy()
+        new_keys[i] = lkh_reorder(keys[i], genes, nodes, inst.costs.matrix)
+        again = decode(new_keys[i:i + 1]).costs[0]
+        if again < costs[i]:
+            costs[i] = again
+            return costs, new_keys
+        return costs
 
     def search(keys):
         res = minimise(fitness, inst.n, config, rng, initial=keys if keys is not None else initial)
@@ -121,8 +155,18 @@ def tsp(inst: Instance, config: RkgaConfig, rounds: int, rng: np.random.Generato
     if len(nodes) <= 1:
         return _fixed(inst, candidates, nodes)
 
-    def fitness(keys):
-        return decoders.decode_permutation(keys, nodes, inst.costs.matrix, inst.inspection_s).costs
+    def fitness(keys):  # the batch's best gets LKH-3's order (as in sctsp)
+        costs = decoders.decode_permutation(keys, nodes, inst.costs.matrix, inst.inspection_s).costs
+        i = int(np.argmin(costs))
+        genes = np.argsort(keys[i], kind="stable")
+        new_keys = keys.copy()
+        new_keys[i] = lkh_reorder(keys[i], genes, nodes[genes], inst.costs.matrix)
+        again = decoders.decode_permutation(new_keys[i:i + 1], nodes, inst.costs.matrix, inst.inspection_s).costs[0]
+        if again < costs[i]:
+            costs = costs.copy()
+            costs[i] = again
+            return costs, new_keys
+        return costs
 
     def search(keys):
         res = minimise(fitness, len(nodes), config, rng, initial=keys)

@@ -17,7 +17,8 @@ from vcpp.stages.base import StageBase, StageContext
 from vcpp.stages.solver import CoverProblem, Selection
 from vcpp_sequencing import decoders, ga
 from vcpp_sequencing.cover import cover_by_name
-from vcpp_sequencing.instance import Instance, build_instance, selection
+from vcpp_sequencing.final import final_selection
+from vcpp_sequencing.instance import Instance, build_instance
 from vcpp_sequencing.settings import GaOptions, LkhOptions, NodeChoice
 from vcpp_sequencing.tours import tour_for_set
 
@@ -63,7 +64,7 @@ class RkgaSctsp(_GaSolver):
         seed = self._initial(problem, inst, ctx, rng)
         found = ga.sctsp(inst, self.options.config(), self.options.exact_rounds, rng, node_of,
                          None if seed is None else seed[0])
-        return selection(inst, found.candidates, found.nodes, info=found.info)
+        return final_selection(inst, found.candidates, found.nodes, info=found.info)
 
 
 class Tsp(RkgaSctsp):
@@ -105,7 +106,7 @@ class RkgaScgtsp(_GaSolver):
             initial = decoders.keys_with_members(keys, member, np.maximum(inst.sizes, 1), l_max)
         found = ga.scgtsp(inst, self.options.config(), self.options.exact_rounds, rng,
                           self.options.swap_fraction, initial)
-        return selection(inst, found.candidates, found.nodes, info=found.info)
+        return final_selection(inst, found.candidates, found.nodes, info=found.info)
 
 
 class RkgaTsp(_GaSolver):
@@ -124,7 +125,7 @@ class RkgaTsp(_GaSolver):
         chosen = self._cover(problem, inst, ctx, rng)
         nodes = inst.fixed_nodes(self.options.node_choice, rng)[chosen]
         found = ga.tsp(inst, self.options.config(), self.options.exact_rounds, rng, chosen, nodes)
-        return selection(inst, found.candidates, found.nodes, info=found.info)
+        return final_selection(inst, found.candidates, found.nodes, info=found.info)
 
     def _cover(self, problem, inst, ctx, rng) -> np.ndarray:
         return cover_by_name(self.options.cover, problem, inst, ctx)
@@ -173,4 +174,4 @@ class GreedyScpGtsp(_GaSolver):
         chosen = cover_by_name(self.options.cover, problem, inst, ctx)
         found = ga.gtsp(inst, self.options.config(), self.options.exact_rounds, rng, chosen,
                         self.options.swap_fraction)
-        return selection(inst, found.candidates, found.nodes, info=found.info)
+        return final_selection(inst, found.candidates, found.nodes, info=found.info)

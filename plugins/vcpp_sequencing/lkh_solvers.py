@@ -12,7 +12,8 @@ from vcpp.stages.base import StageBase, StageContext
 from vcpp.stages.solver import CoverProblem, Selection
 from vcpp_sequencing import ils
 from vcpp_sequencing.cover import cover_by_name
-from vcpp_sequencing.instance import Instance, build_instance, selection
+from vcpp_sequencing.final import final_selection
+from vcpp_sequencing.instance import Instance, build_instance
 from vcpp_sequencing.local_search import Tour, improve_set
 from vcpp_sequencing.settings import LkhOptions
 from vcpp_sequencing.tours import tour_for_set
@@ -41,7 +42,7 @@ class LkhSolver(StageBase):
         seed = int(ctx.child_rng().integers(1, 2**31 - 1))
         chosen = cover_by_name(self.options.cover, problem, inst, ctx)
         best = _lazy(inst, self.options.exact_rounds, lambda: tour_for_set(inst, chosen, self.options, seed))
-        return selection(inst, *best[1:3], info={"cover": self.options.cover, "rounds": best[3]})
+        return final_selection(inst, *best[1:3], seed=seed, info={"cover": self.options.cover, "rounds": best[3]})
 
 
 class CoverLkhLs(StageBase):
@@ -57,7 +58,7 @@ class CoverLkhLs(StageBase):
 
     @dataclass(frozen=True, kw_only=True)
     class Options(LkhOptions):
-        covers: tuple[str, ...] = ("greedy", "ilp")
+        covers: tuple[str, ...] = ("greedy", "lp-round")
         merge: bool = True
         max_passes: int = 10
         restarts: int = 30
@@ -81,7 +82,7 @@ class CoverLkhLs(StageBase):
         starts, skipped = self._covers(problem, inst, ctx)
         stats = {"passes": 0, "accepted_restarts": 0}
         best = _lazy(inst, self.options.exact_rounds, lambda: self._search(inst, starts, seed, rng, stats))
-        return selection(inst, *best[1:3], info={
+        return final_selection(inst, *best[1:3], seed=seed, info={
             "covers": {name: len(c) for name, c in starts.items()}, "skipped_covers": skipped,
             "rounds": best[3], **stats})
 

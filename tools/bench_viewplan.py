@@ -291,7 +291,7 @@ def summarise(results) -> str:
             for sampler in dict.fromkeys(r["sampler"] for r in rows if r["cell"] == cell):
                 group = [r for r in rows if r["cell"] == cell and r["sampler"] == sampler]
                 lbs = [g["solvers"]["ilp"]["lb"] for g in group]
-                opt = sum(g["solvers"]["ilp"]["status"] == "optimal" for g in group)
+                opt = sum(_proved(g["solvers"]["ilp"]) for g in group)
                 row = [cell, f"{sampler} ({len(group)})", ms([g["candidates"] for g in group]),
                        ms([g["sampler_s"] for g in group]),
                        ms([g["visibility_s"] for g in group]), f"{ms(lbs)} ({opt}/{len(group)} proved)"]
@@ -300,7 +300,7 @@ def summarise(results) -> str:
                     ok = [_covers(v, g) for v, g in zip(sel, group)]
                     row.append(f"{ms([v['n'] for v in sel])} / {ms([100 * v['delta'] for v in sel])}"
                                f"{'' if all(ok) else f' ({sum(ok)}/{len(sel)} met)'} / "
-                               f"{ms([_gap(v, g['solvers']['ilp']['lb']) if k else None for v, g, k in zip(sel, group, ok)])} / "
+                               f"{_gaps([_gap(v, g['solvers']['ilp']['lb']) if k else None for v, g, k in zip(sel, group, ok)], ok)} / "
                                f"{ms([v['time_s'] for v in sel])}")
                 lines.append("| " + " | ".join(row) + " |")
     return "\n".join(lines) + "\n"
@@ -408,10 +408,70 @@ def _covers(sel, run) -> bool:
 
 
 def _gap(sel, lb):
-    """Gap of a selection that meets the requirement to the ILP bound on the same candidates."""
-    if sel is None or lb is None or lb <= 0 or sel["n"] == 0:
+    """Gap of a selection that meets the requirement to the ILP bound on the same candidates,
+    100 (n - lb) / lb; None without a positive bound."""
+    if sel is None or lb is None or lb <= 0:
         return None
-    return 100.0 * (sel["n"] - lb) / sel["n"]
+    return 100.0 * (sel["n"] - lb) / lb
+
+
+def _gaps(values, ok) -> str:
+    """Mean ± std of the gaps, naming the met runs that had no bound (they are not averaged)."""
+    missing = sum(1 for v, k in zip(values, ok) if k and v is None)
+    return ms(values) + (f" ({missing} without bound)" if missing else "")
+
+
+def _proved(sel) -> bool:
+    """The cover reaches its own proved bound (also a capped requirement's cover)."""
+    return sel["lb"] is not None and sel["lb"] > 0 and sel["n"] <= sel["lb"]
+
+
+# -- excess over the proven optimum (or the best bound) -------------------------------------------
+
+def optimum_table(results) -> str:
+    """Per cell and sampler: the best cover any vcpp solver returned on each run against the best
+    proved bound any of them reported (the optimum where the best cover reaches it). Excess %
+    = 100 (n - b) / b with b the optimum if proved, else the best bound; mean over the runs
+    that have a bound, the runs without one counted. Columns per solver: mean n and mean excess
+    of that solver's cover over the same b."""
+    lines = []
+    for table in sorted({r["table"] for r in results} - {"4.9"}):
+        rows = [r for r in results if r["table"] == table]
+        solvers = list(dict.fromkeys(s for r in rows for s in r["solvers"] if not s.startswith("connected")))
+        head = ["cell", "sampler (runs)", "proved optimal / bound only / no bound", "b mean",
+                "best vcpp n", "**best excess %**", *[f"{s}: n / excess % / s (median)" for s in solvers]]
+        lines += [f"\n#### {table}: excess over the proven optimum or best bound "
+                  f"({len({r['seed'] for r in rows})} seeds: {sorted({r['seed'] for r in rows})})\n",
+                  "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+        for cell in dict.fromkeys(r["cell"] for r in rows):
+            for sampler in dict.fromkeys(r["sampler"] for r in rows if r["cell"] == cell):
+                group = [r for r in rows if r["cell"] == cell and r["sampler"] == sampler]
+                stats = [_run_optimum(g, solvers) for g in group]
+                proved = sum(st["proved"] for st in stats)
+                bound_only = sum(st["b"] is not None and not st["proved"] for st in stats)
+                row = [cell, f"{sampler} ({len(group)})", f"{proved} / {bound_only} / {len(group) - proved - bound_only}",
+                       ms([st["b"] for st in stats]), ms([st["best"] for st in stats]),
+                       f"**{ms([_excess(st['best'], st['b']) for st in stats])}**"]
+                for s in solvers:
+                    sel = [g["solvers"].get(s) for g in group]
+                    row.append(f"{ms([v['n'] if v and _covers(v, g) else None for v, g in zip(sel, group)])} / "
+                               f"{ms([_excess(v['n'], st['b']) if v and _covers(v, g) else None for v, g, st in zip(sel, group, stats)])} / "
+                               f"{np.median([v['time_s'] for v in sel if v]):.1f}")
+                lines.append("| " + " | ".join(row) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def _run_optimum(run, solvers) -> dict:
+    """Best cover n over ``solvers`` (those that met the requirement), best bound b, proved."""
+    sels = [run["solvers"][s] for s in solvers if s in run["solvers"]]
+    best = min((v["n"] for v in sels if _covers(v, run)), default=None)
+    bounds = [v["lb"] for v in sels if v.get("lb") is not None and v["lb"] > 0]
+    b = max(bounds) if bounds else None
+    return {"best": best, "b": b, "proved": b is not None and best is not None and best <= b}
+
+
+def _excess(n, b):
+    return None if n is None or b is None else 100.0 * (n - b) / b
 
 
 def decoder_speed(generations: int = 6) -> str:
@@ -461,6 +521,8 @@ def main(argv=None) -> int:
     ap.add_argument("--instances", type=Path, default=None,
                     help="directory caching each run's candidates and visibility (.npz)")
     ap.add_argument("--solvers", default=None, help="comma-separated solver labels to run (default: all)")
+    ap.add_argument("--optimum", action="store_true",
+                    help="summarise as excess over the proven optimum / best bound per cell")
     ap.add_argument("--interleave", action="store_true", help="every table's seed s before any seed s + 1")
     ap.add_argument("--decoder", action="store_true", help="only time RKGA generations (2,000 x 3,000 x 2,500)")
     args = ap.parse_args(argv)
@@ -484,7 +546,7 @@ def main(argv=None) -> int:
             for table, which in plan:
                 ilp_time = args.ilp_time or (default_ilp if args.quick else ILP_TIME_S.get(table, default_ilp))
                 results += run_table(table, which, args.quick, ilp_time, log, done, args.instances, only)
-    text = summarise(results)
+    text = optimum_table(results) if args.optimum else summarise(results)
     print(text)
     if args.markdown:
         args.markdown.write_text(text)

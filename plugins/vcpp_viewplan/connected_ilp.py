@@ -15,7 +15,7 @@ from vcpp.stages.solver import CoverProblem, Selection
 from vcpp_viewplan.adjacency import adjacency, components
 from vcpp_viewplan.connected_greedy import ConnectedGreedySolver, ConnectivityOptions
 from vcpp_viewplan.cover import CoverTarget, as_csr
-from vcpp_viewplan.highs_cover import cover_model, solve_guarded, warm_values
+from vcpp_viewplan.highs_cover import cover_model, run_mip
 
 
 class ConnectedIlpSolver(StageBase):
@@ -36,7 +36,7 @@ class ConnectedIlpSolver(StageBase):
     class Options(ConnectivityOptions):
         time_limit_s: float = 60.0
         max_rounds: int = 30
-        ipm_root: bool = True
+        ipm_root: bool = False
 
         def __post_init__(self) -> None:
             super().__post_init__()
@@ -62,9 +62,9 @@ class ConnectedIlpSolver(StageBase):
             if left <= 0.2:
                 break
             rounds += 1
-            lp = cover_model(vis, target, cuts)
-            warm = warm_values(vis, target, best, lp.num_col_) if best_ok else None
-            out = solve_guarded(lp, vis.shape[0], warm, left, ipm_root=o.ipm_root)
+            # presolve on, no warm start: a start turns HiGHS presolve off (see ilp_solver), and
+            # connected-greedy's cover stays the fallback anyway
+            out = run_mip(cover_model(vis, target, cuts), vis.shape[0], None, left, ipm_root=o.ipm_root)
             bound = max(bound, out.lower_bound)
             parts = components_of(adj, out.chosen)
             if len(parts) == 1 and target.met(vis, out.chosen):

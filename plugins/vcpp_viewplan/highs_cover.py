@@ -17,9 +17,6 @@ from vcpp_viewplan.cover import CoverTarget
 GRACE_S = 2.0
 """Extra wall time HiGHS gets to stop after an interrupt before its thread is abandoned."""
 
-LP_SHARE = 0.4
-"""Share of the time limit the LP relaxation bound may use before the MIP starts."""
-
 _ABANDONED: list = []
 """Solves that ignored the limit, kept referenced so they are not destroyed while running."""
 
@@ -78,17 +75,6 @@ def cover_model(vis: sp.csr_matrix, target: CoverTarget, extra_rows=()) -> highs
     return lp
 
 
-def warm_values(vis: sp.csr_matrix, target: CoverTarget, chosen: np.ndarray, n_cols: int) -> np.ndarray:
-    """Column values of a cover for the model above (indicators set where gamma is reached)."""
-    x = np.zeros(n_cols)
-    x[np.asarray(chosen, int)] = 1.0
-    if n_cols > vis.shape[0]:
-        seeable = np.flatnonzero(target.seeable)
-        count = np.asarray(vis[np.asarray(chosen, int)].sum(axis=0)).ravel()
-        x[vis.shape[0]:] = (count[seeable] >= target.gamma).astype(float)
-    return x
-
-
 _BANNER_SILENCED = False
 
 
@@ -127,43 +113,6 @@ def lp_relaxation(lp: highspy.HighsLp, time_limit_s: float) -> tuple[float | Non
     return float(h.getInfo().objective_function_value), np.asarray(h.getSolution().col_value)
 
 
-def lp_bound(lp: highspy.HighsLp, time_limit_s: float) -> float:
-    """ceil of the LP relaxation's optimum: a valid lower bound on the cover size (0 when the LP
-    does not finish in time)."""
-    value, _ = lp_relaxation(lp, time_limit_s)
-    return 0.0 if value is None else float(np.ceil(value - 1e-6))
-
-
-def solve_guarded(lp: highspy.HighsLp, n_x: int, warm: np.ndarray | None, time_limit_s: float,
-                  *, ipm_root: bool = True, threads: int = 1) -> MipOutcome:
-    """Run HiGHS (from ``warm``, the column values of a feasible cover, if given) with its
-    ``time_limit`` and, independently, interrupt it from its simplex/IPM/MIP callbacks when our
-    wall clock passes the limit (HiGHS can overrun its own); a solve that still runs two grace
-    periods later is abandoned and the best cover the callbacks saw is returned.
-
-    A warm start turns presolve off: HiGHS 1.16 maps some starts into the presolved model
-    wrongly (it reported "Optimal, objective 10" for an instance whose optimum is 12, returning
-    the unchanged 12-viewpoint start). Without presolve the root LP is slower, so the LP
-    relaxation's bound is computed first (up to LP_SHARE of the time) and kept when the MIP
-    proves less. The answer is always judged by the returned vector.
-    """
-    start = time.perf_counter()
-    bound = lp_bound(lp, LP_SHARE * time_limit_s)
-    left = time_limit_s - (time.perf_counter() - start)
-    out, reported = _run(lp, n_x, warm, max(left, 0.1), ipm_root, threads)
-    if warm is not None and np.isfinite(reported) and len(out.chosen) > reported + 0.5:
-        out.info["warm_start_inconsistent"] = True  # should not happen without presolve
-        out.lower_bound = 0.0
-    out.lower_bound = max(out.lower_bound, min(bound, float(len(out.chosen))) if len(out.chosen) else bound)
-    out.info["lp_bound"] = bound
-    out.elapsed_s = time.perf_counter() - start
-    if len(out.chosen) and len(out.chosen) <= out.lower_bound:
-        out.status = "optimal"
-    elif out.status == "optimal":
-        out.status = "feasible"
-    return out
-
-
 def run_mip(lp, n_x: int, warm: np.ndarray | None, time_limit_s: float, ipm_root: bool = False,
             threads: int = 1) -> MipOutcome:
     """One guarded HiGHS solve (presolve on unless ``warm`` is given)."""
@@ -194,7 +143,7 @@ def _run(lp, n_x: int, warm: np.ndarray | None, time_limit_s: float, ipm_root: b
 
     def on_improve(e):
         sol = np.asarray(e.data_out.mip_solution)[:n_x] > 0.5
-        with lock:  # judge by the vector itself (see solve_guarded on reported objectives)
+        with lock:  # judge by the vector itself (HiGHS 1.16 misreports some warm-started objectives)
             if sol.sum() < state["n"]:
                 state.update(x=sol, n=int(sol.sum()), improvements=state["improvements"] + 1)
             state["bound"] = max(state["bound"], float(e.data_out.mip_dual_bound))

@@ -13,7 +13,8 @@ from vcpp.stages.base import StageBase, StageContext
 from vcpp.stages.solver import CoverProblem, Selection
 
 from vcpp_viewplan.cover import CoverTarget, as_csr, prune
-from vcpp_viewplan.highs_cover import cover_model, run_mip
+from vcpp_viewplan import row_generation
+from vcpp_viewplan.highs_cover import MipOutcome, cover_model, run_mip
 from vcpp_viewplan.lp_round import lp_round
 from vcpp_viewplan.warm import greedy_start
 
@@ -68,7 +69,7 @@ class IlpSolver(StageBase):
         status = "optimal" if len(chosen) <= bound else "timeout"
         left = o.time_limit_s - (time.perf_counter() - start)
         if status != "optimal" and left > 0.2:
-            out = run_mip(cover_model(vis, target), vis.shape[0], None, left, ipm_root=o.ipm_root, threads=o.threads)
+            out = self._mip(vis, target, left)
             bound = max(bound, out.lower_bound)  # HiGHS's dual bound (ceil), valid with or without its cover
             if len(out.chosen) and len(out.chosen) < len(chosen) and target.met(vis, out.chosen):
                 chosen = out.chosen
@@ -83,3 +84,26 @@ class IlpSolver(StageBase):
                   "requirement_capped": target.capped, "time_s": time.perf_counter() - start},
         )
 
+    def _mip(self, vis, target: CoverTarget, seconds: float) -> MipOutcome:
+        """HiGHS on the full model, or for a dense full cover by row generation (each subset's bound
+        is valid for the whole; its cover counts only once it meets every patch)."""
+        o = self.options
+        if not row_generation.worth(vis, target):
+            return run_mip(cover_model(vis, target), vis.shape[0], None, seconds, ipm_root=o.ipm_root, threads=o.threads)
+        runs: list[MipOutcome] = []
+
+        def solve(sub, left):
+            runs.append(run_mip(cover_model(vis, sub), vis.shape[0], None, left, ipm_root=o.ipm_root, threads=o.threads))
+            x = np.zeros(vis.shape[0])
+            x[runs[-1].chosen] = 1.0
+            return x if len(runs[-1].chosen) else None
+
+        _, _, rounds, complete = row_generation.generate(vis, target, solve, seconds)
+        last = runs[-1] if runs else MipOutcome(chosen=np.zeros(0, int), lower_bound=0.0, status="timeout",
+                                                model_status="not run", elapsed_s=0.0)
+        last.lower_bound = max(r.lower_bound for r in runs) if runs else 0.0
+        if not complete:
+            last.chosen = np.zeros(0, int)
+            last.status = "timeout"
+        last.info = {**last.info, "row_rounds": rounds}
+        return last

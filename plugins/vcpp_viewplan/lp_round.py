@@ -15,6 +15,7 @@ from vcpp.stages.base import StageBase, StageContext
 from vcpp.stages.solver import CoverProblem, Selection
 
 from vcpp_viewplan.cover import CoverState, CoverTarget, as_csr
+from vcpp_viewplan import row_generation
 from vcpp_viewplan.cover_moves import CoverMoves
 from vcpp_viewplan.highs_cover import cover_model, lp_relaxation, run_mip
 from vcpp_viewplan.warm import greedy_start
@@ -50,7 +51,7 @@ def lp_round(vis: sp.csr_matrix, target: CoverTarget, start: np.ndarray, time_li
     clock = time.perf_counter
     t0 = clock()
     deadline = t0 + time_limit_s
-    lp_value, x = lp_relaxation(cover_model(vis, target), lp_time_share * time_limit_s)
+    lp_value, x = relaxation(vis, target, lp_time_share * time_limit_s)
     bound = float(np.ceil(lp_value - 1e-6)) if lp_value is not None else 0.0
     weight = np.zeros(vis.shape[0]) if x is None else x[:vis.shape[0]]
     best = CoverMoves(vis, target, start, weight)
@@ -72,6 +73,24 @@ def lp_round(vis: sp.csr_matrix, target: CoverTarget, start: np.ndarray, time_li
             break
     return RoundedCover(chosen=np.array(best.chosen, int), lp_bound=bound, lp_value=lp_value,
                         rounds=rounds, from_greedy=from_greedy)
+
+
+def relaxation(vis, target, time_limit_s: float) -> tuple[float | None, np.ndarray | None]:
+    """(LP optimum, candidate values) of the relaxation, by row generation for dense full covers. When
+    time ends first: (the last row subset's optimum, a valid bound, and None)."""
+    if not row_generation.worth(vis, target):
+        value, x = lp_relaxation(cover_model(vis, target), time_limit_s)
+        return value, None if x is None else x[:vis.shape[0]]
+    best = {"value": None}
+
+    def solve(sub, seconds):
+        value, x = lp_relaxation(cover_model(vis, sub), seconds)
+        if value is not None:
+            best["value"] = value
+        return x
+
+    x, _, _, complete = row_generation.generate(vis, target, solve, time_limit_s)
+    return best["value"], x if complete else None
 
 
 def restricted_cover(vis, target, weight, incumbent, time_limit_s: float) -> np.ndarray | None:

@@ -45,7 +45,8 @@ def test_time_limit_is_enforced_and_incumbent_is_feasible(kit):
     sel = IlpSolver(IlpSolver.Options(time_limit_s=1.0)).solve(kit.problem(vis, req), kit.ctx())
     assert sel.status in ("timeout", "optimal")
     if sel.status == "timeout":
-        assert sel.info["model_status"] in ("Time limit reached", "Interrupted by user")
+        # HiGHS stopped by its limit, or (heavy load) the heuristic used all the time first
+        assert sel.info["model_status"] in ("Time limit reached", "Interrupted by user", "not run")
     assert Coverage.of(vis, sel.chosen, req).met
     assert sel.lower_bound <= len(sel.chosen)
     assert sel.info["warm_start_n"] >= len(sel.chosen)

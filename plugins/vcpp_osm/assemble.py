@@ -16,8 +16,11 @@ class _Broken(Exception):
     """An element that cannot be assembled: (reason key, message)."""
 
 
-def assemble(data: OsmData, log: ImportLog) -> list[GeoFootprint]:
-    """Every building / building:part found, as GeoFootprints; broken ones are skipped with a warning."""
+def assemble(data: OsmData, log: ImportLog, keep: set[str] | None = None) -> list[GeoFootprint]:
+    """Every building / building:part found, as GeoFootprints; broken ones are skipped with a warning.
+
+    ``keep``: assemble only these element ids (see vcpp_osm.zone); every building is still counted
+    as read, and only the kept ones are assembled or warned about."""
     out: list[GeoFootprint] = list(data.footprints)
     absorbed: dict[int, str] = {}  # way id -> relation id that models it
     for rid, rel in data.relations.items():
@@ -31,6 +34,8 @@ def assemble(data: OsmData, log: ImportLog) -> list[GeoFootprint]:
             way = data.ways.get(m.ref) if m.type == "way" and m.role in ("outer", "") else None
             if way is not None and (old_style or not is_yes(way.tags.get("building:part"))):
                 absorbed[m.ref] = osm_id
+        if keep is not None and osm_id not in keep:
+            continue
         try:
             out.append(GeoFootprint(osm_id, tags, _relation_polygons(rel, data, osm_id, log)))
         except _Broken as exc:
@@ -39,6 +44,9 @@ def assemble(data: OsmData, log: ImportLog) -> list[GeoFootprint]:
         if not is_building(way.tags):
             continue
         osm_id = element_id("way", wid)
+        if keep is not None and osm_id not in keep:
+            log.counts["read"] += wid not in absorbed
+            continue
         if wid in absorbed:
             log.warn(osm_id, f"is the outline of {absorbed[wid]}; modelled once, as the relation")
             continue

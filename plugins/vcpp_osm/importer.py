@@ -18,7 +18,7 @@ from vcpp_osm.heights import HeightRules, resolve_heights
 from vcpp_osm.parts import assign_parts
 from vcpp_osm.project import lonlat_to_xy
 from vcpp_osm.reader import Format, read_map
-from vcpp_osm.records import GeoFootprint, ImportLog
+from vcpp_osm.records import GeoFootprint, ImportLog, OsmData
 from vcpp_osm.repair import clean_footprint
 
 
@@ -47,25 +47,31 @@ class ImportResult:
     settings: ImportSettings
 
 
-def read_footprints(path: Path, log: ImportLog, fmt: Format = "auto") -> list[GeoFootprint]:
-    """All building / building:part footprints in a map file (geodetic); the warnings and counts
-    of reading go to ``log``. Re-reading an unchanged file in the same process is free."""
+def read_footprints(path: Path, log: ImportLog, fmt: Format = "auto",
+                    keep: set[str] | None = None) -> list[GeoFootprint]:
+    """The building / building:part footprints in a map file (geodetic), all or only the element
+    ids in ``keep``; the warnings and counts of reading go to ``log``."""
+    return assemble(read_data(path, log, fmt), log, keep)
+
+
+def read_data(path: Path, log: ImportLog, fmt: Format = "auto") -> OsmData:
+    """The raw elements of a map file; re-reading an unchanged file in the same process is free."""
     path = Path(path).resolve()
     stat = path.stat() if path.is_file() else None
     if stat is None or stat.st_size == 0:
-        return assemble(read_map(path, log, fmt), log)  # the reader raises the right error
-    footprints, read_log = _read_cached(path, stat.st_mtime_ns, stat.st_size, fmt)
+        return read_map(path, log, fmt)  # the reader raises the right error
+    data, read_log = _read_cached(path, stat.st_mtime_ns, stat.st_size, fmt)
     log.warnings.extend(read_log.warnings)
     for mine, theirs in ((log.skipped, read_log.skipped), (log.counts, read_log.counts)):
         mine.update(theirs)
     log.skipped_ids.update(read_log.skipped_ids)
-    return list(footprints)
+    return data
 
 
 @lru_cache(maxsize=4)
-def _read_cached(path: Path, mtime_ns: int, size: int, fmt: str) -> tuple[tuple[GeoFootprint, ...], ImportLog]:
+def _read_cached(path: Path, mtime_ns: int, size: int, fmt: str) -> tuple[OsmData, ImportLog]:
     log = ImportLog()
-    return tuple(assemble(read_map(path, log, fmt), log)), log
+    return read_map(path, log, fmt), log
 
 
 def centre_lonlat(footprints: list[GeoFootprint]) -> tuple[float, float]:

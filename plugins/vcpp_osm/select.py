@@ -5,7 +5,7 @@ from __future__ import annotations
 import re
 
 from shapely import STRtree, union_all
-from shapely.geometry import Point
+from shapely.geometry import Point, Polygon
 
 from vcpp.errors import MissionError
 from vcpp_osm.importer import ImportResult
@@ -53,9 +53,11 @@ def _by_spec(result: ImportResult, spec: str) -> list[int]:
 
 
 def select_targets(result: ImportResult, specs: tuple[str, ...], point_xy: tuple[float, float] | None,
-                   radius_m: float) -> list[int]:
-    """Indices of target buildings; neither specs nor a point: every modelled building."""
-    if not specs and point_xy is None:
+                   radius_m: float, area_m: Polygon | None = None) -> list[int]:
+    """Indices of target buildings; no specs, point or area: every modelled building. A building
+    is in the area when a point inside its footprint is (so areas that tile a district share
+    nobody out twice)."""
+    if not specs and point_xy is None and area_m is None:
         return list(range(len(result.buildings)))
     chosen: list[int] = []
     for spec in specs:
@@ -66,6 +68,11 @@ def select_targets(result: ImportResult, specs: tuple[str, ...], point_xy: tuple
         if not near:
             raise MissionError("target.point_latlon_deg", f"no modelled building within radius_m = {radius_m:g} m")
         chosen += near
+    if area_m is not None:
+        inside = [i for i, b in enumerate(result.buildings) if area_m.contains(b.polygon_m.representative_point())]
+        if not inside:
+            raise MissionError("target.area_latlon_deg", "no modelled building has a point inside the area")
+        chosen += inside
     return sorted(set(chosen))
 
 

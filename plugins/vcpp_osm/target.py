@@ -6,6 +6,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, ClassVar, Literal
 
+import numpy as np
+from shapely.geometry import Polygon
+
 from vcpp.errors import InputFileError
 from vcpp.model.scene import GeoOrigin, Scene
 from vcpp.options import Options
@@ -13,12 +16,14 @@ from vcpp.stages.base import StageBase, StageContext
 from vcpp_osm.footprints_geojson import ATTRIBUTION, footprints_collection
 from vcpp_osm.group import target_meshes
 from vcpp_osm.heights import HeightRules
-from vcpp_osm.importer import ImportResult, ImportSettings, build_buildings, centre_lonlat, read_footprints
+from vcpp_osm.assemble import assemble
+from vcpp_osm.importer import ImportResult, ImportSettings, build_buildings, centre_lonlat, read_data
 from vcpp_osm.party import party_wall_m2
 from vcpp_osm.project import lonlat_to_xy
 from vcpp_osm.records import ImportLog
 from vcpp_osm.select import matching_footprints, select_obstacles, select_targets
 from vcpp_osm.summary import summary_lines
+from vcpp_osm.zone import Selection, elements_near
 
 HELSINKI = Path(__file__).resolve().parents[3] / "shared" / "data" / "osm" / "helsinki" / "Helsinki.osm.pbf"
 
@@ -27,8 +32,11 @@ class OsmTarget(StageBase):
     """Footprints from OSM XML / PBF, Overpass JSON or GeoJSON, extruded to their tagged heights.
 
     Targets: ``targets`` (OSM ids "way/123" / "relation/456", openstreetmap.org URLs, or name
-    tags) and/or every building within ``radius_m`` of ``point_latlon_deg``; neither: all of
-    them. Every other building within ``obstacle_margin_m`` of a target is an obstacle. Heights:
+    tags) and/or every building within ``radius_m`` of ``point_latlon_deg`` and/or every building
+    with a point inside ``area_latlon_deg`` (a polygon of [lat, lon]) or ``bbox_latlon_deg``
+    ([south, west, north, east]); none of these: all of them. Every other building within
+    ``obstacle_margin_m`` of a target is an obstacle. Only the targets and those neighbours are
+    modelled (a district in a national extract costs its own size, not the file's). Heights:
     height / building:height, else building:levels x ``level_height_m`` (+ roof), else
     ``default_height_m``; values above ``max_height_m`` are rejected with a warning. Footprints
     (or pieces, holes) under ``min_area_m2`` are dropped. ``use_parts``: model building:part
@@ -46,6 +54,8 @@ class OsmTarget(StageBase):
         targets: tuple[str, ...] = ()  # "way/123", "relation/456" or a name tag
         point_latlon_deg: tuple[float, float] | None = None
         radius_m: float = 0.0
+        area_latlon_deg: tuple[tuple[float, float], ...] = ()  # polygon: [[lat, lon], ...]
+        bbox_latlon_deg: tuple[float, float, float, float] | None = None  # [south, west, north, east]
         obstacle_margin_m: float = 30.0
         level_height_m: float = 3.0
         default_height_m: float = 10.0
@@ -74,6 +84,28 @@ class OsmTarget(StageBase):
                     raise ValueError(f"{key}: [{ll[0]}, {ll[1]}] is not a latitude, longitude in degrees")
             if any(not t.strip() for t in self.targets):
                 raise ValueError("targets: an entry is empty")
+            if self.area_latlon_deg and self.bbox_latlon_deg is not None:
+                raise ValueError("area_latlon_deg: give either area_latlon_deg or bbox_latlon_deg, not both")
+            if self.area_latlon_deg and len(self.area_latlon_deg) < 3:
+                raise ValueError(f"area_latlon_deg: a polygon needs at least 3 [lat, lon] points, got {len(self.area_latlon_deg)}")
+            for ll in self.area_latlon_deg:
+                if not (abs(ll[0]) <= 90 and abs(ll[1]) <= 180):
+                    raise ValueError(f"area_latlon_deg: [{ll[0]}, {ll[1]}] is not a latitude, longitude in degrees")
+            b = self.bbox_latlon_deg
+            if b is not None and not (-90 <= b[0] < b[2] <= 90 and -180 <= b[1] < b[3] <= 180):
+                raise ValueError(f"bbox_latlon_deg: {list(b)} is not [south, west, north, east] in degrees")
+
+        def area_lonlat(self) -> tuple[tuple[float, float], ...]:
+            """The target area as a (lon, lat) ring, or () when none is given."""
+            if self.bbox_latlon_deg is not None:
+                s, w, n, e = self.bbox_latlon_deg
+                return ((w, s), (e, s), (e, n), (w, n))
+            return tuple((lon, lat) for lat, lon in self.area_latlon_deg)
+
+        def selection(self) -> Selection:
+            point = None if self.point_latlon_deg is None else (self.point_latlon_deg[1], self.point_latlon_deg[0])
+            return Selection(specs=self.targets, point_lonlat=point, radius_m=self.radius_m,
+                             area_lonlat=self.area_lonlat(), margin_m=self.obstacle_margin_m)
 
     def settings(self) -> ImportSettings:
         o = self.options
@@ -85,15 +117,22 @@ class OsmTarget(StageBase):
         o = self.options
         path = ctx.resolve(o.file)
         log = ImportLog()
-        footprints = read_footprints(path, log, o.format)
+        data = read_data(path, log, o.format)
+        sel = o.selection()
+        keep = None if sel.everything else elements_near(data, sel)
+        footprints = assemble(data, log, keep)
+        if not footprints and keep is not None:  # nothing near: the whole file says why
+            footprints = assemble(data, log := read_log(path, o.format))
         if not footprints:
             first = f"; first warning: {log.warnings[0]}" if log.warnings else ""
             raise InputFileError(f"{path}: no buildings found ({len(log.warnings)} warnings{first})")
         result = build_buildings(footprints, self._origin(footprints), self.settings(), log)
-        point = None
+        point = area = None
         if o.point_latlon_deg is not None:
             point = tuple(lonlat_to_xy(result.frame, [[o.point_latlon_deg[1], o.point_latlon_deg[0]]])[0])
-        targets = select_targets(result, o.targets, point, o.radius_m)
+        if sel.area_lonlat:
+            area = Polygon(lonlat_to_xy(result.frame, sel.area_lonlat))
+        targets = select_targets(result, o.targets, point, o.radius_m, area)
         obstacles = select_obstacles(result, targets, o.obstacle_margin_m)
         return _scene(result, targets, obstacles, path, o.merge_touching)
 
@@ -101,11 +140,21 @@ class OsmTarget(StageBase):
         o = self.options
         if o.origin_latlon_deg is not None:
             lat, lon = o.origin_latlon_deg
+        elif o.area_lonlat() and not o.targets:
+            ring = np.asarray(o.area_lonlat())
+            lon, lat = (ring.min(axis=0) + ring.max(axis=0)) / 2
         elif o.point_latlon_deg is not None and not o.targets:
             lat, lon = o.point_latlon_deg
         else:
             lon, lat = centre_lonlat(matching_footprints(footprints, o.targets) or footprints)
-        return GeoOrigin(lat_deg=lat, lon_deg=lon, alt_m=o.ground_alt_m, alt_ref=o.alt_ref)
+        return GeoOrigin(lat_deg=float(lat), lon_deg=float(lon), alt_m=o.ground_alt_m, alt_ref=o.alt_ref)
+
+
+def read_log(path: Path, fmt: str) -> ImportLog:
+    """A fresh log holding what reading ``path`` reported (the read itself is cached)."""
+    log = ImportLog()
+    read_data(path, log, fmt)
+    return log
 
 
 def _scene(result: ImportResult, targets: list[int], obstacles: list[int], path: Path, merge: bool) -> Scene:

@@ -56,11 +56,12 @@ def test_info_is_complete_for_the_cli(archives):
     info = archives.info
     summary = info["import_summary"]
     assert summary["buildings_read"] == 630 and summary["targets"] == 1 and summary["obstacles"] == 4
-    assert summary["heights"] == {"tags": 33, "levels": 201, "default": 284}
-    assert summary["skipped"]["missing_nodes"] == 58
-    assert len(info["warnings"]) == summary["warnings"] == 67
+    # only the target and the buildings near it are modelled (and warned about): 8 of the 630
+    assert summary["heights"] == {"tags": 0, "levels": 1, "default": 7}
+    assert summary["skipped"] == {"missing_members": 1, "missing_nodes": 1}
+    assert len(info["warnings"]) == summary["warnings"] == 2
     lines = info["summary_lines"]
-    assert lines[0].startswith("osm: Helsinki.osm.pbf: 630 buildings read, 388 modelled + 130 building:parts")
+    assert lines[0].startswith("osm: Helsinki.osm.pbf: 630 buildings read, 8 modelled + 0 building:parts")
     assert "relation/6066 'Kansallisarkisto'" in lines[2]
     assert any("OpenStreetMap contributors, ODbL 1.0" in line for line in lines)
     fc = info["footprints_geojson"]

@@ -92,7 +92,7 @@ def run(mission: Mission, plugins: Plugins | None = None, progress: Progress | N
     problem = SamplingProblem(scene=scene, patches=patches, camera=mission.camera,
                               requirement=mission.requirement,
                               admissible=lambda pts: platform.admissible(scene, pts))
-    candidates, visibility, selection, travel = _sample_and_solve(stages, problem, ctx, timer)
+    candidates, visibility, selection, travel = sample_and_solve(stages, problem, ctx, timer)
     with timer("platform"):
         if travel is None:
             travel = platform.travel_model(scene, candidates, ctx)
@@ -111,7 +111,7 @@ REFINE_BELOW = 2
 """Refinement rounds aim at patches seen by fewer than REFINE_BELOW x gamma candidates so far."""
 
 
-def _sample_and_solve(stages, problem: SamplingProblem, ctx: StageContext, timer: Timer):
+def sample_and_solve(stages, problem: SamplingProblem, ctx: StageContext, timer: Timer):
     """Sample, filter and compute visibility for each of the sampler's rounds, then solve once.
 
     As in thesis ch. 3.2.4, a later round aims its new candidates (``SamplingProblem.focus``) at

@@ -1,0 +1,53 @@
+"""A district mission end to end: scene, decomposition, sub-problems (on Dask), merge, route."""
+
+from __future__ import annotations
+
+import time
+
+from vcpp import __version__
+from vcpp.model.mission import Mission
+from vcpp.model.plan import Plan
+from vcpp.pipeline import Timer, build_scene, build_stages, context
+from vcpp.plugins import Plugins, load_plugins
+from vcpp.progress import Progress
+
+from vcpp_district.decompose import decompose
+from vcpp_district.engine import Report, run_subproblems
+from vcpp_district.merge import merge_and_route
+
+
+def plan_district(mission: Mission, plugins: Plugins | None = None, scheduler: str | None = None,
+                  workers: int = 2, progress: Progress | None = None, report: Report | None = None) -> Plan:
+    """The district plan; the same for any ``scheduler`` / ``workers`` given the mission's seed."""
+    plugins = plugins or load_plugins()
+    stages = build_stages(mission, plugins)
+    ctx = context(mission, progress)
+    timer = Timer()
+    with timer("target"):
+        scene = build_scene(mission, stages, ctx)
+    reach_m = mission.camera.depth_max_m + float(getattr(stages["platform"].options, "clearance_m", 0.0))
+    with timer("decompose"):
+        subs = decompose(scene, reach_m)
+    t0 = time.perf_counter()
+    with timer("subproblems"):
+        results, how = run_subproblems(mission, subs, scheduler, workers, progress, report)
+    sub_wall_s = time.perf_counter() - t0
+    patches, pooled, visibility, selection, route, coverage = merge_and_route(
+        mission, stages, scene, results, ctx, timer)
+    per_stage: dict[str, float] = {}
+    for r in results:
+        for k, v in r.timings_s.items():
+            per_stage[k] = per_stage.get(k, 0.0) + v
+    district = {
+        **how, "subproblems": len(subs), "reach_m": reach_m, "subproblems_wall_s": sub_wall_s,
+        "subproblem_stage_s": per_stage, "subproblem_cpu_s": sum(r.cpu_s for r in results),
+        "pooled_viewpoints": len(pooled), "merged_viewpoints": int(len(selection.chosen)),
+        "all_subproblems_met": all(r.met for r in results),
+        "targets": [{"name": r.name, "patches": len(r.patches), "candidates": r.candidates,
+                     "chosen": len(r.chosen), "met": r.met, "cpu_s": round(r.cpu_s, 3)} for r in results],
+    }
+    return Plan(mission=mission, scene=scene, patches=patches, camera=mission.camera,
+                requirement=mission.requirement, candidates=pooled, visibility=visibility,
+                selection=selection, route=route, coverage=coverage,
+                stages={k: s.describe() for k, s in stages.items()}, timings_s=dict(timer.seconds),
+                info={"vcpp_version": __version__, "n_candidates": len(pooled), "district": district})

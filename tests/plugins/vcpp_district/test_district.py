@@ -1,0 +1,140 @@
+"""District planning: decomposition, the merge, and the same plan serially, on an embedded
+LocalCluster and on a real `dask scheduler` + two `dask worker` processes on 127.0.0.1."""
+
+from __future__ import annotations
+
+import json
+import os
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.spatial import cKDTree
+
+from vcpp.model.mission import parse_mission
+from vcpp_district.decompose import decompose
+from vcpp_district.planner import plan_district
+
+HELSINKI = Path(__file__).resolve().parents[4] / "shared" / "data" / "osm" / "helsinki" / "Helsinki.osm.pbf"
+# three Senate Square blocks: the cathedral (11 touching parts -> 1 solid) and its neighbours
+BBOX = [60.1695, 24.9505, 60.1705, 24.9525]
+
+
+def _mission(tmp_path, **target):
+    raw = {
+        "seed": 7,
+        "target": {"name": "osm", "file": str(HELSINKI), "bbox_latlon_deg": BBOX, **target},
+        "camera": {"width_px": 3000, "height_px": 2000, "focal_35mm_mm": 20.0, "depth_min_m": 2.0,
+                   "depth_max_m": 30.0, "max_incidence_deg": 75.0},
+        "requirement": {"multiplicity": 1, "ratio": 0.9},
+        "patches": {"name": "uniform", "target_patches": 200},
+        "sampler": {"name": "offset", "distance_m": 10.0},
+        "solver": {"name": "greedy"},
+        "platform": {"name": "multirotor", "clearance_m": 3.0, "min_altitude_m": 3.0},
+    }
+    return parse_mission(raw, tmp_path / "district.toml")
+
+
+def _fingerprint(plan):
+    return (plan.route.order.tolist(), np.round(plan.viewpoints.positions_m, 9).tolist(),
+            plan.coverage.per_patch_count.tolist(), round(plan.route.total_s, 6))
+
+
+@pytest.fixture(scope="module")
+def serial(tmp_path_factory):
+    mission = _mission(tmp_path_factory.mktemp("district"))
+    return mission, plan_district(mission, scheduler="serial")
+
+
+def test_decomposition_gives_one_subproblem_per_target_mesh_with_its_occluders(serial):
+    mission, plan = serial
+    subs = decompose(plan.scene, plan.info["district"]["reach_m"])
+    assert [s.name for s in subs] == list(plan.scene.target_names) and len(subs) >= 2
+    solids = dict(zip((*plan.scene.target_names, *plan.scene.obstacle_names),
+                      (*plan.scene.targets, *plan.scene.obstacles)))
+    reach = plan.info["district"]["reach_m"]
+    for s in subs:
+        assert len(s.scene.targets) == 1 and s.scene.origin == plan.scene.origin
+        assert s.name not in s.scene.obstacle_names and len(s.scene.obstacles) >= 1
+        mine = cKDTree(s.scene.targets[0].vertices)
+        for name, mesh in solids.items():  # what is left out is farther than the camera reaches
+            if name != s.name and name not in s.scene.obstacle_names:
+                assert mine.query(mesh.vertices)[0].min() > reach
+
+
+def test_merge_covers_the_district_with_fewer_viewpoints_than_the_sub_covers(serial):
+    _, plan = serial
+    d = plan.info["district"]
+    assert d["all_subproblems_met"] and plan.coverage.met
+    assert d["merged_viewpoints"] <= d["pooled_viewpoints"] == sum(t["chosen"] for t in d["targets"])
+    # every building's patches are in the district's patch set, tagged with the target index
+    assert sorted(set(plan.patches.part.tolist())) == list(range(d["subproblems"]))
+    assert len(plan.route.order) == d["merged_viewpoints"]
+
+
+@pytest.mark.slow
+def test_embedded_local_cluster_gives_the_serial_plan(serial):
+    mission, plan = serial
+    seen = []
+    dask_plan = plan_district(mission, scheduler=None, workers=2, report=lambda d, t, n: seen.append((d, t)))
+    assert dask_plan.info["district"]["engine"] == "dask-local" and dask_plan.info["district"]["workers"] == 2
+    assert _fingerprint(dask_plan) == _fingerprint(plan)
+    n = plan.info["district"]["subproblems"]
+    assert seen == [(k, n) for k in range(1, n + 1)]  # progress: buildings done / total
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.mark.slow
+def test_real_scheduler_and_two_workers_on_loopback_give_the_serial_plan(serial, tmp_path):
+    mission, plan = serial
+    port = _free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    env = {**os.environ, "DASK_DISTRIBUTED__WORKER__DAEMON": "False"}
+    dask = [sys.executable, "-m", "dask"]
+    procs = [subprocess.Popen([*dask, "scheduler", "--host", "127.0.0.1", "--port", str(port),
+                               "--no-dashboard"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+    try:
+        for _ in range(2):
+            procs.append(subprocess.Popen([*dask, "worker", address, "--nworkers", "1", "--nthreads", "1",
+                                           "--host", "127.0.0.1", "--no-dashboard"], env=env,
+                                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        _wait_for_workers(address, 2)
+        remote = plan_district(mission, scheduler=address)
+        assert remote.info["district"]["engine"] == "dask" and remote.info["district"]["workers"] == 2
+        assert _fingerprint(remote) == _fingerprint(plan)
+    finally:
+        for p in reversed(procs):
+            p.terminate()
+        for p in procs:
+            p.wait(timeout=20)
+
+
+def _wait_for_workers(address: str, n: int, timeout_s: float = 40.0) -> None:
+    from distributed import Client
+
+    deadline = time.monotonic() + timeout_s
+    while True:
+        try:
+            with Client(address, timeout="5s") as client:
+                client.wait_for_workers(n, timeout=max(1.0, deadline - time.monotonic()))
+                return
+        except (OSError, TimeoutError):
+            if time.monotonic() > deadline:
+                raise
+
+
+def test_unreachable_scheduler_is_one_clear_error(serial):
+    from vcpp.errors import InputFileError
+
+    mission, _ = serial
+    with pytest.raises(InputFileError, match="no Dask scheduler answers there"):
+        plan_district(mission, scheduler=f"tcp://127.0.0.1:{_free_port()}")

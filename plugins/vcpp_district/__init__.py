@@ -5,6 +5,5 @@ import vcpp
 
 @vcpp.hookimpl
 def vcpp_register_commands(register):
-    from vcpp_district.command import DistrictCommand
-
-    register.add(DistrictCommand)
+    register.lazy("district", "vcpp_district.command:DistrictCommand",
+                  help="plan a district (many buildings) as parallel sub-problems on Dask")

@@ -56,7 +56,9 @@ class FlightBundle:
     options: FlightOptions
 
     def name(self, sortie: Sortie, ext: str) -> str:
-        suffix = "" if len(self.sorties) == 1 else f"_sortie{sortie.number}"
+        fleet = len({s.vehicle for s in self.sorties}) > 1
+        own = [s for s in self.sorties if s.vehicle == sortie.vehicle]
+        suffix = (f"_vehicle{sortie.vehicle}" if fleet else "") + ("" if len(own) == 1 else f"_sortie{sortie.number}")
         return f"{self.options.stem}_{self.options.firmware}{suffix}.{ext}"
 
     def fence_lat_lon(self) -> list[tuple[float, float]] | None:

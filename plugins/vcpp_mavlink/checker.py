@@ -4,6 +4,7 @@ clearance (a plan folder's flight paths, or a .plan / .waypoints mission file ag
 from __future__ import annotations
 
 import json
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import ClassVar
@@ -89,9 +90,9 @@ def mission_file_path(path: Path, record) -> np.ndarray:
     if record.scene.origin is None:
         raise InputFileError(f"{record.directory}: the plan has no geodetic origin")
     frame = LocalFrame(record.scene.origin)
-    home_m = np.asarray((record.raw.get("route") or {}).get("home_m"), float)
+    items, doc = read_plan(path) if path.suffix == ".plan" else (read_wpl(path), {})
+    home_m = _home_m(path, record, frame, items, doc)
     home_alt = frame.to_geodetic(home_m)[0][2]
-    items = read_plan(path)[0] if path.suffix == ".plan" else read_wpl(path)
     if path.suffix == ".waypoints" and items and items[0].frame == it.FRAME_GLOBAL:
         items = items[1:]  # ArduPilot's home item
     nav = [i for i in items if i.command in FLOWN and i.has_position]
@@ -101,3 +102,18 @@ def mission_file_path(path: Path, record) -> np.ndarray:
     take_off = np.array([home_m[0], home_m[1], local[0][2]])
     above_home = np.array([home_m[0], home_m[1], local[-1][2]])
     return np.vstack([home_m, take_off, local[1:], above_home, home_m])
+
+
+def _home_m(path: Path, record, frame: LocalFrame, items, doc: dict) -> np.ndarray:
+    """Where the file's vehicle takes off: the .plan's planned home, ArduPilot's home item, the
+    fleet vehicle the file is named after (mission_<fw>_vehicle<k>...), else the plan's home."""
+    home = doc.get("mission", {}).get("plannedHomePosition") if doc else None
+    if home is None and path.suffix == ".waypoints" and items and items[0].frame == it.FRAME_GLOBAL:
+        home = (items[0].lat_deg, items[0].lon_deg, items[0].z)
+    if home is not None:
+        return frame.to_local([home[0]], [home[1]], [home[2]])[0]
+    vehicles = ((record.raw.get("platform") or {}).get("fleet") or {}).get("vehicles") or []
+    m = re.search(r"_vehicle(\d+)", path.name)
+    if m and 0 < int(m[1]) <= len(vehicles):
+        return np.asarray(vehicles[int(m[1]) - 1]["home_m"], float)
+    return np.asarray((record.raw.get("route") or {}).get("home_m"), float)

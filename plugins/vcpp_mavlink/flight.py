@@ -44,6 +44,8 @@ class Sortie:
     steps: tuple[Step, ...]
     path_m: np.ndarray
     duration_s: float
+    vehicle: int = 1  # which vehicle of a fleet flies it (number counts that vehicle's sorties)
+    start_s: float = 0.0  # when it takes off, from the start of the whole mission
 
     @property
     def shots(self) -> list[Step]:
@@ -76,14 +78,19 @@ def plan_sorties(plan: Plan) -> list[Sortie]:
     home_geo = frame.to_geodetic(home_m)[0]
     parts = route.extras.get("sorties") or [{"visits": (0, len(route.order)), "legs": route.legs}]
     per_visit_s = route.inspection_s / max(len(route.order), 1)
-    out = []
+    out, numbers = [], {}
     for k, part in enumerate(parts):
         start, stop = (int(v) for v in part["visits"])
         legs = tuple(part["legs"])
         if len(legs) != stop - start + 1:
             raise StageError(f"sortie {k + 1}: {len(legs)} legs for {stop - start} viewpoints")
-        sortie = _sortie(k + 1, frame, home_m, home_geo, legs, range(start, stop), heading, pitch)
-        out.append(dataclasses.replace(sortie, duration_s=sortie.duration_s + per_visit_s * (stop - start)))
+        vehicle = int(part.get("vehicle", 1))  # a fleet's sorties each fly from their vehicle's home
+        numbers[vehicle] = numbers.get(vehicle, 0) + 1
+        own = np.asarray(part.get("home_m", home_m), float)
+        geo = home_geo if part.get("home_m") is None else frame.to_geodetic(own)[0]
+        sortie = _sortie(numbers[vehicle], frame, own, geo, legs, range(start, stop), heading, pitch)
+        out.append(dataclasses.replace(sortie, duration_s=sortie.duration_s + per_visit_s * (stop - start),
+                                       vehicle=vehicle, start_s=float(part.get("start_s", 0.0))))
     return out
 
 

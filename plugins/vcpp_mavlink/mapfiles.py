@@ -20,13 +20,13 @@ def geojson_document(sorties: list[Sortie], frame: LocalFrame, fence_m: np.ndarr
         home_alt = s.home_lat_lon_alt[2]
         line = [[round(g[1], 9), round(g[0], 9), round(g[2] - home_alt, 3)] for g in geo]
         features.append({"type": "Feature", "geometry": {"type": "LineString", "coordinates": line},
-                         "properties": {"kind": "path", "sortie": s.number, "length_m": round(s.length_m, 2),
+                         "properties": {"kind": "path", "vehicle": s.vehicle, "sortie": s.number, "length_m": round(s.length_m, 2),
                                         "duration_s": round(s.duration_s, 1)}})
         for shot in s.shots:
             features.append({"type": "Feature",
                              "geometry": {"type": "Point", "coordinates": [round(shot.lon_deg, 9), round(shot.lat_deg, 9),
                                                                            round(shot.rel_alt_m, 3)]},
-                             "properties": {"kind": "viewpoint", "sortie": s.number, "viewpoint": shot.shot,
+                             "properties": {"kind": "viewpoint", "vehicle": s.vehicle, "sortie": s.number, "viewpoint": shot.shot,
                                             "heading_deg": round(shot.heading_deg, 2),
                                             "gimbal_pitch_deg": round(shot.pitch_deg, 2)}})
     if fence_m is not None and len(fence_m):
@@ -46,7 +46,8 @@ def kml_text(sorties: list[Sortie], frame: LocalFrame, name: str) -> str:
         geo = frame.to_geodetic(s.path_m)
         home_alt = s.home_lat_lon_alt[2]
         coords = " ".join(f"{g[1]:.9f},{g[0]:.9f},{g[2] - home_alt:.3f}" for g in geo)
-        parts.append(f"<Placemark><name>sortie {s.number}</name><LineString><altitudeMode>relativeToGround"
+        who = f"vehicle {s.vehicle} " if len({x.vehicle for x in sorties}) > 1 else ""
+        parts.append(f"<Placemark><name>{who}sortie {s.number}</name><LineString><altitudeMode>relativeToGround"
                      f"</altitudeMode><coordinates>{coords}</coordinates></LineString></Placemark>")
         for shot in s.shots:
             parts.append(f"<Placemark><name>viewpoint {shot.shot}</name><description>heading "

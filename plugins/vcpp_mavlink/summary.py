@@ -11,7 +11,7 @@ def summary_document(sorties: list[Sortie], items: list[list[MissionItem]], firm
                      safety: SafetyReport, clearance_m: float) -> dict:
     rows = []
     for s, its, lo in zip(sorties, items, safety.per_sortie_min_m):
-        rows.append({"sortie": s.number, "items": len(its), "photos": len(s.shots),
+        rows.append({"vehicle": s.vehicle, "sortie": s.number, "start_s": round(s.start_s, 1), "items": len(its), "photos": len(s.shots),
                      "waypoints": sum(1 for i in its if i.has_position),
                      "distance_m": round(s.length_m, 2), "time_s": round(s.duration_s, 1),
                      "min_clearance_m": round(lo, 3),
@@ -34,6 +34,7 @@ def summary_text(doc: dict) -> str:
              f"{doc['items']} items, {doc['distance_m']:.0f} m, {doc['time_s'] / 60:.1f} min; "
              f"min clearance {doc['min_clearance_m']:.2f} m (required {doc['clearance_m']:g} m)"]
     for r in doc["sorties"]:
-        lines.append(f"  sortie {r['sortie']}: {r['photos']} photos, {r['items']} items, "
+        who = f"vehicle {r['vehicle']} " if len({x['vehicle'] for x in doc['sorties']}) > 1 else ""
+        lines.append(f"  {who}sortie {r['sortie']}: {r['photos']} photos, {r['items']} items, "
                      f"{r['distance_m']:.0f} m, {r['time_s'] / 60:.1f} min, min clearance {r['min_clearance_m']:.2f} m")
     return "\n".join(lines) + "\n"

@@ -27,8 +27,8 @@ class DistrictCommand(StageBase):
         pass
 
     def add_arguments(self, parser: argparse.ArgumentParser) -> None:
-        parser.add_argument("mission", type=Path)
-        parser.add_argument("-o", "--out", type=Path, required=True)
+        parser.add_argument("mission", type=Path, help="the mission file (TOML); its target holds the district's buildings")
+        parser.add_argument("-o", "--out", type=Path, required=True, help="folder for plan.json and the exporters' files")
         parser.add_argument("--scheduler", default=None,
                             help="Dask scheduler address (tcp://HOST:PORT), or 'serial' to run in this process; "
                                  "default: the Dask config's scheduler-address, else an embedded LocalCluster")

@@ -1,0 +1,113 @@
+"""Benchmark district planning: >= 50 Helsinki buildings end to end on an embedded Dask
+LocalCluster (time per stage), the sub-problem phase on 1 and 2 workers (parallel efficiency),
+and a projection for 1,000 buildings on 32 workers from the measured per-building cost.
+
+    python tools/bench_district.py --json tools/results/district.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import statistics
+import time
+from pathlib import Path
+
+import numpy as np
+
+from vcpp.model.mission import parse_mission
+from vcpp.pipeline import build_scene, build_stages, context
+from vcpp.plugins import load_plugins
+
+ROOT = Path(__file__).resolve().parents[1]
+HELSINKI = ROOT.parent / "shared" / "data" / "osm" / "helsinki" / "Helsinki.osm.pbf"
+BBOX = [60.1650, 24.9420, 60.1690, 24.9500]  # around the Esplanadi: 86 buildings in 22 blocks
+
+
+def mission(target_patches: int):
+    raw = {
+        "seed": 16,
+        "target": {"name": "osm", "file": str(HELSINKI), "bbox_latlon_deg": BBOX},
+        "camera": {"width_px": 3000, "height_px": 2000, "focal_35mm_mm": 20.0, "depth_min_m": 2.0,
+                   "depth_max_m": 40.0, "max_incidence_deg": 75.0},
+        "requirement": {"multiplicity": 1, "ratio": 0.9},
+        "patches": {"name": "uniform", "target_patches": target_patches},
+        "sampler": {"name": "offset", "distance_m": 12.0},
+        "solver": {"name": "greedy"},
+        "platform": {"name": "multirotor", "clearance_m": 3.0, "min_altitude_m": 3.0, "max_altitude_m": 120.0},
+    }
+    return parse_mission(raw, ROOT / "tools" / "_work" / "district.toml")
+
+
+def subproblem_phase(m, subs, workers: int) -> dict:
+    from vcpp_district.engine import run_subproblems
+
+    t0 = time.perf_counter()
+    results, how = run_subproblems(m, subs, None, workers)
+    wall = time.perf_counter() - t0
+    chosen = np.concatenate([r.chosen.positions_m for r in results])
+    return {"workers": workers, "wall_s": wall, "engine": how["engine"],
+            "cpu_s_per_subproblem": [r.cpu_s for r in results],
+            "chosen_hash": hashlib.sha256(np.round(chosen, 9).tobytes()).hexdigest()[:16]}
+
+
+def main() -> None:
+    from vcpp_district.decompose import decompose
+    from vcpp_district.planner import plan_district
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--target-patches", type=int, default=300)
+    ap.add_argument("--repeats", type=int, default=1, help="1- and 2-worker runs of the sub-problem phase, interleaved")
+    ap.add_argument("--json", type=Path)
+    args = ap.parse_args()
+    m = mission(args.target_patches)
+
+    t0 = time.perf_counter()
+    plan = plan_district(m, workers=2)
+    end_to_end_s = time.perf_counter() - t0
+    d = plan.info["district"]
+    n_buildings = plan.scene.info["import_summary"]["targets"]
+
+    stages = build_stages(m, load_plugins())
+    scene = build_scene(m, stages, context(m))
+    subs = decompose(scene, d["reach_m"])
+    phases = {1: [], 2: []}
+    for _ in range(args.repeats):
+        for w in (1, 2):
+            phases[w].append(subproblem_phase(m, subs, w))
+    t1 = statistics.median(p["wall_s"] for p in phases[1])
+    t2 = statistics.median(p["wall_s"] for p in phases[2])
+    same = len({p["chosen_hash"] for p in phases[1] + phases[2]}) == 1
+
+    cpu = [c for p in phases[1] for c in p["cpu_s_per_subproblem"]]
+    per_building_cpu_s = sum(cpu) / args.repeats / n_buildings
+    serial_s = sum(v for k, v in plan.timings_s.items() if k != "subproblems")
+    per_building_serial_s = serial_s / n_buildings
+    projection = {
+        "buildings": 1000, "workers": 32,
+        "subproblems_s": per_building_cpu_s * 1000 / 32,
+        "serial_steps_s_linear": per_building_serial_s * 1000,
+        "note": "sub-problems: measured CPU per building x 1000 / 32 workers (perfect balance); "
+                "serial steps (target, decompose, merge, route): their measured time per building x 1000, "
+                "a lower bound since the tour is super-linear",
+    }
+    record = {
+        "bbox_latlon_deg": BBOX, "buildings": n_buildings, "subproblems": d["subproblems"],
+        "target_patches_per_subproblem": args.target_patches, "patches": len(plan.patches),
+        "end_to_end_s": end_to_end_s, "timings_s": dict(plan.timings_s),
+        "subproblem_stage_s": d["subproblem_stage_s"], "subproblem_cpu_s": d["subproblem_cpu_s"],
+        "pooled_viewpoints": d["pooled_viewpoints"], "merged_viewpoints": d["merged_viewpoints"],
+        "coverage_met": bool(plan.coverage.met), "covered_ratio": plan.coverage.covered_ratio,
+        "route_total_s": plan.route.total_s,
+        "phase_1_worker_s": [p["wall_s"] for p in phases[1]], "phase_2_workers_s": [p["wall_s"] for p in phases[2]],
+        "parallel_efficiency": t1 / (2 * t2), "same_results_1_and_2_workers": same,
+        "per_building_cpu_s": per_building_cpu_s, "projection": projection,
+    }
+    print(json.dumps({k: v for k, v in record.items() if k not in ("phase_1_worker_s", "phase_2_workers_s")}, indent=1, default=float))
+    if args.json:
+        args.json.write_text(json.dumps(record, indent=1, default=float) + "\n")
+
+
+if __name__ == "__main__":
+    main()

@@ -10,13 +10,13 @@ from typing import IO, Iterator
 
 
 @contextmanager
-def atomic_open(path: str | Path, newline: str | None = None) -> Iterator[IO[str]]:
+def atomic_open(path: str | Path, newline: str | None = None, binary: bool = False) -> Iterator[IO]:
     """``with atomic_open(p) as fh: fh.write(...)``: ``p`` appears complete or not at all, with
     the usual permissions (mkstemp alone would make it 0600)."""
     path = Path(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
     try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline=newline) as fh:
+        with (os.fdopen(fd, "wb") if binary else os.fdopen(fd, "w", encoding="utf-8", newline=newline)) as fh:
             yield fh
         os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, path)

@@ -98,6 +98,11 @@ def build_parser(plugins, chosen: str | None = None) -> argparse.ArgumentParser:
                    help="stage kind (targets, samplers, solvers, ...; singular accepted); all when omitted")
     t.add_argument("name", nargs="?", default=None, help="stage name; every stage of KIND when omitted")
     t.set_defaults(handler=cmd_stages)
+    from vcpp.view import command as view
+
+    v = _sub(sub, "view", "draw a plan folder: plan.html (opens offline), plan.glb, optionally plan.png")
+    view.add_arguments(v)
+    v.set_defaults(handler=lambda args, _plugins: view.run(args))
     for entry in plugins.commands:
         cp = _sub(sub, entry.name, entry.help or entry.cls.help)
         if chosen in (entry.name, "*"):

@@ -102,7 +102,10 @@ def check_plugins(plugins: Plugins) -> int:
                 failures += 1
                 info = by_name.get(entry.plugin)
                 if info is not None:
-                    info.failed[f"{kind}/{entry.name}"] = str(exc)
+                    hint = ""
+                    if isinstance(exc.__cause__, ModuleNotFoundError) and info.distribution not in ("?", "(in process)"):
+                        hint = f" (a missing dependency: pip install '{info.distribution}[all]')"
+                    info.failed[f"{kind}/{entry.name}"] = f"{exc}{hint}"
     return failures
 
 

@@ -14,6 +14,9 @@ import vcpp
 from vcpp.cli import build_parser, main, plugin_table
 from vcpp.plugins import check_plugins, load_plugins
 
+from pathlib import Path
+
+MISSIONS = Path(__file__).resolve().parents[1] / "missions"
 HEAVY = ("numpy", "scipy", "trimesh", "pycolmap", "pinocchio", "numba", "osmium", "pymavlink",
          "highspy", "sklearn", "skimage", "embreex", "shapely", "tqdm")
 
@@ -123,3 +126,24 @@ def test_plugins_check_reports_a_stage_that_fails_to_import():
 def test_plugins_check_passes_for_the_first_party_plugins(capsys):
     assert main(["plugins", "--check"]) == 0
     assert "FAILS TO IMPORT" not in capsys.readouterr().out
+
+
+def test_stages_describes_every_installed_stage(plugins):
+    from vcpp.stagedoc import describe
+
+    for kind, registry in plugins.registries.items():
+        if len(registry):
+            text = describe(plugins, kind)
+            assert all(f"'{name}'" in text for name in registry.names())
+
+
+def test_mission_01_stages_document_every_option(plugins):
+    """The README's first mission: each of its stages' options has its one line of meaning."""
+    from vcpp.model.mission import load_mission
+    from vcpp.options import option_docs
+    from vcpp.pipeline import KIND_REGISTRY
+
+    mission = load_mission(MISSIONS / "01_box_inspection.toml")
+    for kind, spec in mission.stages.items():
+        cls = plugins.registries[KIND_REGISTRY[kind]].get(spec.name)
+        assert [d.name for d in option_docs(cls.Options) if not d.help] == [], f"{kind} {spec.name}"

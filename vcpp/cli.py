@@ -120,10 +120,11 @@ def cmd_plan(args, plugins) -> int:
 
     mission = load_mission(args.mission)
     progress = Progress.auto(args.quiet)
-    plan = run(mission, plugins, progress)
-    write_outputs(plan, args.out, plugins)
-    print(plan_summary(plan, args.out))
-    reports = run_checks(plan, args.out, plugins, context(mission, progress))
+    with progress.activate():
+        plan = run(mission, plugins, progress)
+        write_outputs(plan, args.out, plugins)
+        print(plan_summary(plan, args.out))
+        reports = run_checks(plan, args.out, plugins, context(mission, progress))
     for report in reports:
         print(f"check {report.checker}: {'passed' if report.passed else 'FAILED'}")
         for line in report.lines:
@@ -145,7 +146,9 @@ def cmd_scene(args, plugins) -> int:
 
     mission = load_mission(args.mission)
     stages = build_stages(mission, plugins)
-    scene = build_scene(mission, stages, context(mission, Progress.auto(args.quiet)))
+    progress = Progress.auto(args.quiet)
+    with progress.activate():
+        scene = build_scene(mission, stages, context(mission, progress))
     for path in write_scene_dir(scene, args.out):
         print(f"wrote {path}")
     for line in scene.info.get("summary_lines", ()):
@@ -180,7 +183,8 @@ def cmd_check(args, plugins) -> int:
     out.mkdir(parents=True, exist_ok=True)
     ctx = StageContext(mission_dir=Path.cwd(), rng=np.random.default_rng(args.seed),
                        progress=Progress.auto(args.quiet))
-    report = checker.check(args.subject, args.plan, out, ctx)
+    with ctx.progress.activate():
+        report = checker.check(args.subject, args.plan, out, ctx)
     write_report(report, out)
     print(f"check {report.checker}: {'passed' if report.passed else 'FAILED'}")
     for line in report.lines:

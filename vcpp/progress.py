@@ -13,11 +13,15 @@ bar is really shown)::
 
     ctx.progress.note("visibility: compiling kernels (once per install)")   # one line, to stderr
 
+Code that is not handed a context (a library loop deep inside a solver) uses ``current()``: the
+Progress the running command activated (``with progress.activate(): ...``), quiet otherwise.
+
 ``VCPP_PROGRESS=1`` shows bars even when stderr is not a terminal; ``=0`` hides them.
 """
 
 from __future__ import annotations
 
+import contextvars
 import os
 import sys
 from contextlib import contextmanager
@@ -70,6 +74,15 @@ class Progress:
                 yield item
                 bar.update(1)
 
+    @contextmanager
+    def activate(self) -> Iterator["Progress"]:
+        """Make this the Progress ``current()`` returns while the block runs."""
+        token = _CURRENT.set(self)
+        try:
+            yield self
+        finally:
+            _CURRENT.reset(token)
+
     def note(self, message: str) -> None:
         """One line on stderr (between bars), e.g. 'compiling kernels'; nothing when quiet."""
         if not self.enabled:
@@ -77,6 +90,14 @@ class Progress:
         from tqdm import tqdm
 
         tqdm.write(message, file=self.stream or sys.stderr)
+
+
+_CURRENT: contextvars.ContextVar[Progress] = contextvars.ContextVar("vcpp_progress", default=Progress(False))
+
+
+def current() -> Progress:
+    """The Progress of the running command (see ``Progress.activate``); quiet by default."""
+    return _CURRENT.get()
 
 
 class Bar:

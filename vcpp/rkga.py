@@ -24,6 +24,8 @@ from typing import Callable, Literal
 
 import numpy as np
 
+from vcpp.progress import current
+
 Fitness = Callable[[np.ndarray], "np.ndarray | tuple[np.ndarray, np.ndarray]"]
 """(m, n_genes) float keys -> (m,) float costs, or (costs, replacement keys)."""
 
@@ -110,7 +112,20 @@ Callback = Callable[[int, float], None]
 """Called after each generation with (generation index, best cost)."""
 
 
-def minimise(
+def minimise(fitness: Fitness, n_genes: int, config: RkgaConfig, rng: np.random.Generator, *,
+             callback: Callback | None = None, label: str = "GA", **kwargs) -> RkgaResult:
+    """``_minimise`` with a progress bar of the generations and the best cost so far (shown
+    when the running command's progress is on, see ``vcpp.progress.current``)."""
+    with current().bar(config.generations, f"{label}: generations", unit="gen") as bar:
+        def report(generation: int, best: float) -> None:
+            bar.update(1, best=best)
+            if callback is not None:
+                callback(generation, best)
+
+        return _minimise(fitness, n_genes, config, rng, callback=report, **kwargs)
+
+
+def _minimise(
     fitness: Fitness,
     n_genes: int,
     config: RkgaConfig,

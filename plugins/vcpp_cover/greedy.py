@@ -25,6 +25,7 @@ class GreedySolver(StageBase):
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
         drop_redundant: bool = True
+        """after the greedy picks, drop viewpoints the others make redundant"""
 
     def solve(self, problem: CoverProblem, ctx: StageContext) -> Selection:
         req = problem.requirement

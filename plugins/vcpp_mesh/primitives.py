@@ -66,10 +66,15 @@ class BoxTarget(StageBase):
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
         size_m: tuple[float, float, float] = (20.0, 30.0, 15.0)
+        """box length (east), width (north) and height"""
         center_xy_m: tuple[float, float] = (0.0, 0.0)
+        """centre of the box's footprint, local (east, north)"""
         yaw_deg: float = 0.0
+        """rotation of the box about the vertical axis"""
         obstacles: tuple[Mapping[str, Any], ...] = ()
+        """boxes around it that occlude and must be avoided: tables with size_m, center_xy_m, base_z_m, yaw_deg"""
         ground: bool = True
+        """a ground plane at z = 0 that occludes and bounds the airspace"""
 
         def __post_init__(self) -> None:
             if min(self.size_m) <= 0:

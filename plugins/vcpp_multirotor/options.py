@@ -17,20 +17,35 @@ class MultirotorOptions(Options):
     (the thesis's omega_0)."""
 
     home_m: tuple[float, float, float] | None = None
+    """take-off and landing point, local (east, north, up) metres (default: 10 m + clearance beyond the scene's south-west corner, on the ground)"""
     home_latlon_deg: tuple[float, float] | None = None
+    """take-off point as (lat, lon) degrees instead of home_m"""
     cruise_speed_m_s: float = 5.0
+    """horizontal flight speed"""
     climb_speed_m_s: float = 2.5
+    """vertical speed going up"""
     descent_speed_m_s: float = 1.5
+    """vertical speed going down"""
     yaw_rate_deg_s: float = 45.0
+    """turn rate between headings"""
     hover_s: float = 2.0
+    """settle time per shot (the thesis's omega_0)"""
     min_altitude_m: float = 2.0
+    """lowest camera altitude above the scene's ground"""
     max_altitude_m: float = 120.0
+    """highest altitude above the scene's ground"""
     takeoff_altitude_m: float | None = None
+    """altitude climbed to before leaving home (default: max(min_altitude_m, 2 x clearance_m, 5 m))"""
     clearance_m: float = 2.0
+    """least distance from any surface for candidates and legs"""
     geofence_m: Pairs | None = None
+    """polygon of local (east, north) metres the vehicle must stay inside (none: no fence)"""
     geofence_latlon_deg: Pairs | None = None
+    """the geofence as (lat, lon) degrees instead of geofence_m"""
     battery_s: float | None = None
+    """flight time one battery allows; longer tours are split into sorties (none: one sortie)"""
     roadmap_step_m: float | None = None
+    """lattice spacing of the detour roadmap (default: max(clearance, scene extent / 40, 1 m))"""
 
     def __post_init__(self) -> None:
         for key in ("cruise_speed_m_s", "climb_speed_m_s", "descent_speed_m_s", "yaw_rate_deg_s"):

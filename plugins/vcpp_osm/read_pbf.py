@@ -14,6 +14,7 @@ import osmium
 import shapely
 from osmium.filter import EntityFilter, TagFilter
 
+from vcpp import progress
 from vcpp.errors import InputFileError
 from vcpp_osm.records import ImportLog, Member, OsmData, Relation, Way
 from vcpp_osm.store import Store
@@ -43,7 +44,7 @@ def _read(path: str, store: Store) -> None:
     ways = (osmium.FileProcessor(path, osmium.osm.NODE | osmium.osm.WAY).with_locations()
             .with_filter(EntityFilter(osmium.osm.WAY)))
     kept, wkbs = [], []
-    for w in ways:
+    for w in progress.current().iterate(ways, f"osm: reading ways of {Path(path).name}", unit=" ways"):
         tags = w.tags
         if w.id in wanted or any(k in tags for k in BUILDING_KEYS):
             # node ids only where they matter: joining member rings, or telling an unclosed way;

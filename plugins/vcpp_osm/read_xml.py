@@ -9,6 +9,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 from typing import IO
 
+from vcpp import progress
 from vcpp.errors import InputFileError
 from vcpp_osm.records import ImportLog, Member, OsmData, Relation, Way
 from vcpp_osm.store import Store
@@ -35,10 +36,12 @@ def read_osm_xml(path: Path, log: ImportLog) -> OsmData:
 
 def _parse(stream: IO[bytes], store: Store, path: Path) -> None:
     context = ET.iterparse(stream, events=("end",))
-    for _, elem in context:
-        if elem.tag in ("node", "way", "relation"):
-            _element(elem, store)
-            elem.clear()  # keep memory flat: the tree keeps only empty shells
+    with progress.current().bar(None, f"osm: reading {path.name}", unit=" elements") as bar:
+        for _, elem in context:
+            if elem.tag in ("node", "way", "relation"):
+                _element(elem, store)
+                elem.clear()  # keep memory flat: the tree keeps only empty shells
+                bar.update(1)
     root = getattr(context, "root", None)
     if root is not None and root.tag != "osm":
         raise InputFileError(f"{path}: root element is <{root.tag}>, expected <osm> (not an OSM XML file)")

@@ -30,12 +30,19 @@ class UniformPatcher(StageBase):
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
         edge_m: float | None = None
+        """target patch edge length (overrides target_patches)"""
         target_patches: int | None = 1500
+        """about this many patches over all target parts"""
         feature_deg: float = 60.0
+        """edges sharper than this dihedral angle are kept by the remeshing"""
         iterations: int = 10
+        """isotropic remeshing iterations"""
         include_downward: bool = False
+        """keep faces that point at the ground"""
         downward_deg: float = 30.0
+        """faces within this angle of straight down count as pointing at the ground"""
         drop_enclosed: bool = True
+        """leave out faces pressed against another closed solid (party walls)"""
 
         def __post_init__(self) -> None:
             if self.edge_m is not None and self.edge_m <= 0:

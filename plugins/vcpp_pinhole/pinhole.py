@@ -41,9 +41,13 @@ class PinholeVisibility(StageBase):
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
         test: Literal["centre", "vertices"] = "centre"
+        """which points of a patch must pass every test: its centre or all three vertices"""
         occlusion: bool = True
+        """cast rays so that a patch hidden behind a surface is not seen"""
         backend: Literal["jit", "numpy"] = "jit"
+        """compiled (numba) kernels or the plain-numpy reference"""
         chunk_pairs: int = 4_000_000
+        """camera-patch pairs tested per block (bounds memory use)"""
 
         def __post_init__(self) -> None:
             if self.chunk_pairs < 1000:

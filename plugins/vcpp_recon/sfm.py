@@ -10,6 +10,7 @@ from typing import Literal
 import numpy as np
 import pycolmap
 
+from vcpp import progress
 from vcpp.errors import StageError
 from vcpp.model.camera import Camera
 
@@ -60,19 +61,23 @@ def run_sfm(image_dir: Path, names: list[str], camera: Camera, positions_m: np.n
     database = work_dir / "database.db"
     database.unlink(missing_ok=True)
     timings: dict[str, float] = {}
-    start = time.perf_counter()
-    _extract(database, image_dir, names, camera, settings)
-    timings["extract"] = time.perf_counter() - start
-    matching = _pairing(len(names), settings)
-    if matching == "spatial" or settings.position_priors:
-        _write_priors(database, dict(zip(names, positions_m)), settings.prior_sigma_m)
-    start = time.perf_counter()
-    _match(database, matching, settings)
-    timings["match"] = time.perf_counter() - start
-    pairs = _verified_pairs(database)
-    start = time.perf_counter()
-    models = _map(database, image_dir, work_dir / "sparse", names, settings)
-    timings["map"] = time.perf_counter() - start
+    with progress.current().bar(len(names), f"sfm: extracting features of {len(names)} images",
+                                unit=" images") as bar:
+        start = time.perf_counter()
+        _extract(database, image_dir, names, camera, settings)
+        timings["extract"] = time.perf_counter() - start
+        matching = _pairing(len(names), settings)
+        if matching == "spatial" or settings.position_priors:
+            _write_priors(database, dict(zip(names, positions_m)), settings.prior_sigma_m)
+        bar.describe(f"sfm: matching ({matching})")
+        start = time.perf_counter()
+        _match(database, matching, settings)
+        timings["match"] = time.perf_counter() - start
+        pairs = _verified_pairs(database)
+        bar.describe("sfm: registering images")
+        start = time.perf_counter()
+        models = _map(database, image_dir, work_dir / "sparse", names, settings, on_image=bar.update)
+        timings["map"] = time.perf_counter() - start
     return SfmResult(models=models, matching=matching, verified_pairs=pairs,
                      upsampled=settings.upsample, timings_s=timings)
 
@@ -136,7 +141,7 @@ def _verified_pairs(database: Path) -> int:
 
 
 def _map(database: Path, image_dir: Path, out_dir: Path, names: list[str],
-         settings: SfmSettings) -> list[pycolmap.Reconstruction]:
+         settings: SfmSettings, on_image=None) -> list[pycolmap.Reconstruction]:
     options = pycolmap.IncrementalPipelineOptions()
     options.num_threads = settings.threads
     options.random_seed = settings.seed
@@ -154,7 +159,8 @@ def _map(database: Path, image_dir: Path, out_dir: Path, names: list[str],
     options.mapper.abs_pose_min_num_inliers = settings.register_min_inliers
     out_dir.mkdir(parents=True, exist_ok=True)
     try:
-        found = pycolmap.incremental_mapping(database, image_dir, out_dir, options)
+        found = pycolmap.incremental_mapping(database, image_dir, out_dir, options,
+                                             next_image_callback=on_image)
     except Exception as exc:  # pycolmap raises plain RuntimeError/ValueError from C++
         raise StageError(f"recon: COLMAP incremental mapping failed ({exc})") from None
     return sorted(found.values(), key=lambda r: r.num_reg_images(), reverse=True)

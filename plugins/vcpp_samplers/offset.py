@@ -22,8 +22,11 @@ class OffsetSampler(StageBase):
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
         distance_m: float | None = None
+        """distance from the patch along its normal (default: middle of the camera's depth range)"""
         max_candidates: int | None = None
+        """at most this many candidates, for a random subset of patches (none: one per patch)"""
         rounds: int = 1
+        """sampling rounds; later rounds aim at patches seen by few candidates so far"""
 
         def __post_init__(self) -> None:
             if self.distance_m is not None and self.distance_m <= 0:

@@ -7,6 +7,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from vcpp import progress
 from vcpp.errors import StageError
 from vcpp.stages.base import StageBase, StageContext
 from vcpp.stages.solver import CoverProblem, Selection
@@ -101,7 +102,7 @@ class CoverLkhLs(StageBase):
         tours = [self._descend(inst, Tour(inst, *tour_for_set(inst, s, opts, seed)), seed, stats)
                  for s in starts.values()]
         current = min(tours, key=Tour.cost)
-        for _ in range(opts.restarts):
+        for _ in progress.current().iterate(range(opts.restarts), f"{self.name}: ILS restarts", unit="restart"):
             trial = ils.copy(inst, current)
             ils.perturb(trial, rng, opts.perturb_share)
             ils.repair(trial)

@@ -12,6 +12,8 @@ import highspy
 import numpy as np
 import scipy.sparse as sp
 
+from vcpp.progress import current
+
 from vcpp_viewplan.cover import CoverTarget
 
 GRACE_S = 2.0
@@ -119,6 +121,19 @@ def run_mip(lp, n_x: int, warm: np.ndarray | None, time_limit_s: float, ipm_root
     return _run(lp, n_x, warm, time_limit_s, ipm_root, threads)[0]
 
 
+def _wait_showing_progress(thread, start: float, wait_s: float, state: dict, lock) -> None:
+    """Join the solve thread, showing elapsed time, best cover and bound while it runs."""
+    with current().bar(round(wait_s, 1), "ilp (HiGHS)", unit="s") as bar:
+        done = 0.0
+        while thread.is_alive() and done < wait_s:
+            thread.join(timeout=min(0.5, wait_s - done))
+            now = round(time.perf_counter() - start, 1)
+            with lock:
+                figures = {"best": state["n"], "bound": max(0, int(np.ceil(state["bound"] - 1e-6)))}
+            bar.update(max(now - done, 0.0), **figures)
+            done = max(now, done)
+
+
 def _run(lp, n_x: int, warm: np.ndarray | None, time_limit_s: float, ipm_root: bool, threads: int,
          ) -> tuple[MipOutcome, float]:
     """One guarded HiGHS solve: (outcome, the objective HiGHS reports for its incumbent)."""
@@ -159,7 +174,7 @@ def _run(lp, n_x: int, warm: np.ndarray | None, time_limit_s: float, ipm_root: b
     # left running makes every later Highs object refuse ("Solver is already running")
     thread = threading.Thread(target=h.run, daemon=True)
     thread.start()
-    thread.join(timeout=time_limit_s + 2 * GRACE_S)
+    _wait_showing_progress(thread, start, time_limit_s + 2 * GRACE_S, state, lock)
     elapsed = time.perf_counter() - start
     if thread.is_alive():  # HiGHS ignored every interrupt: keep what the callbacks saw
         _ABANDONED.append((h, thread))  # the object must outlive its running solve

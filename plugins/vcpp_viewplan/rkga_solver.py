@@ -77,7 +77,7 @@ class RkgaSolver(StageBase):
         seed = keys_for_order(seed_cover, vis.shape[0], rng)
         initial = near(seed, len(seed_cover), self.options, rng)
         fitness = _Fitness(vis, target, len(seed_cover), self.options.cap_slack, self.options.polish)
-        result = minimise(fitness, vis.shape[0], self.options.config(), rng, initial=initial)
+        result = minimise(fitness, vis.shape[0], self.options.config(), rng, initial=initial, label=self.name)
         chosen = decode_order(result.keys, vis, target.gamma, target.needed)
         if len(chosen) == 0 or len(chosen) > len(seed_cover):  # cannot happen: the seed is kept
             chosen = seed_cover

@@ -66,7 +66,7 @@ def read_layers(plan_dir: Path) -> Layers:
                   patch_class=coverage_class(counts, gamma),
                   frustums_m=frustums(record.viewpoints.positions_m, record.viewpoints.rotations, cam, depth),
                   positions_m=record.viewpoints.positions_m, paths_m=tuple(paths),
-                  path_label="sortie" if platform == "multirotor" else "tool path",
+                  path_label="tool path" if platform == "arm" else "sortie",
                   home_m=home, summary=summary)
 
 
@@ -120,7 +120,7 @@ def _summary(raw: dict, counts: np.ndarray, gamma: int, n_paths: int, platform: 
 
 def summary_lines(s: dict[str, Any]) -> list[str]:
     """The summary figures as short lines (page header and --png picture)."""
-    paths = f", {s['paths']} sortie{'s' if s['paths'] != 1 else ''}" if s["platform"] == "multirotor" else ""
+    paths = "" if s["platform"] == "arm" else f", {s['paths']} sortie{'s' if s['paths'] != 1 else ''}"
     return [f"{s['mission']}: {s['viewpoints']} viewpoints ({s['solver']}, {s['platform']}){paths}",
             f"coverage at gamma={s['gamma']}: {s['covered_ratio']:.2%} of {s['patches']} patches, "
             f"{s['uncovered']} uncovered; path {s['path_length_m']:.1f} m, total {s['total_s']:.1f} s"]

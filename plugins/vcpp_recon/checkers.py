@@ -21,7 +21,8 @@ from vcpp_recon.options import ReconOptions, ScoreOptions
 from vcpp_recon.plan_input import PlanInput, load_plan
 from vcpp_recon.positions import match_by_positions, read_positions
 from vcpp_recon.predict import predict
-from vcpp_recon.report import summary_lines, verdict, write_json
+from vcpp_recon.report import run_summary, summary_lines, verdict, write_json
+from vcpp_recon.sfm import run_sfm
 
 
 class ReconChecker(StageBase):
@@ -36,28 +37,39 @@ class ReconChecker(StageBase):
     def check(self, subject: Path, plan_dir: Path | None, out_dir: Path, ctx: StageContext) -> CheckReport:
         o: ReconOptions = self.options
         plan = load_plan(plan_dir if plan_dir is not None else subject)
-        seed = int(ctx.rng.integers(0, 2**31 - 1))
+        seed = int(ctx.rng.integers(0, 2**31 - o.repeats))
+        seeds = tuple(seed + k for k in range(o.repeats))
+        engine = engines()[o.engine]
         out_dir.mkdir(parents=True, exist_ok=True)
         with tempfile.TemporaryDirectory(prefix="vcpp_recon_", dir=out_dir) as tmp:
             work = Path(tmp)
-            result = predict(plan, work, o.render_settings(), lambda side: o.sfm_settings(seed, side),
-                             ctx.child_rng())
-            models = [SparseModel.of(r) for r in result.sfm.models]
-            evaluation = evaluate(result.plan, models, o.score_settings(seed), ctx.child_rng())
-            files = _keep(work, out_dir, result.sfm.models, o.keep_images)
+            result = predict(plan, work, o.render_settings(), o.sfm_settings, ctx.child_rng(),
+                             seeds, engine)
+            evaluations = [evaluate(result.plan, run.models, o.score_settings()) for run in result.runs]
+            files = _keep(work, out_dir, result.runs[0].model_dir, o.keep_images)
+        first = result.runs[0]
         kept, planned = result.kept_of_planned
-        metrics = {**evaluation.metrics, "timings_s": result.timings_s, "rendering": {
+        metrics = {**evaluations[0].metrics, "timings_s": result.timings_s, "rendering": {
             "images": kept, "planned_viewpoints": planned, "subsampled": kept < planned,
             "width_px": result.camera.width_px, "height_px": result.camera.height_px,
             "scale": result.camera.width_px / plan.camera.width_px},
-            "matching": result.sfm.matching, "verified_pairs": result.sfm.verified_pairs,
-            "sift_upsampled": result.sfm.upsampled}
+            "engine": o.engine, "seed": first.seed,
+            "matching": first.matching, "verified_pairs": first.verified_pairs,
+            "sift_upsampled": first.upsampled}
         done = (f"recon: rendered {kept} of {planned} planned views at {result.camera.width_px}x"
-                f"{result.camera.height_px} px (scale {metrics['rendering']['scale']:.2f}), "
-                f"SIFT{' on 2x upsampled images' if result.sfm.upsampled else ''}, "
-                f"{result.sfm.matching} matching ({result.sfm.verified_pairs} verified pairs), "
+                f"{result.camera.height_px} px (scale {metrics['rendering']['scale']:.2f}), {o.engine} "
+                f"SIFT{' on 2x upsampled images' if first.upsampled else ''}, "
+                f"{first.matching} matching ({first.verified_pairs} verified pairs), "
                 + ", ".join(f"{k} {v:.1f} s" for k, v in result.timings_s.items()))
-        return _finish(self.name, o, result.plan, evaluation, metrics, [done], out_dir, files)
+        return _finish(self.name, o, result.plan, evaluations, metrics, [done], out_dir, files,
+                       seeds=[r.seed for r in result.runs])
+
+
+def engines() -> dict:
+    """engine option -> run_sfm-like function (the COLMAP program's wrapper imported on use)."""
+    from vcpp_recon import colmap_cli
+
+    return {"pycolmap": run_sfm, "colmap-cli": colmap_cli.run_sfm}
 
 
 class ColmapChecker(StageBase):
@@ -89,50 +101,51 @@ class ColmapChecker(StageBase):
         if plan_dir is None:
             raise InputFileError("colmap: give the plan the model is judged against (--plan PLAN_DIR)")
         plan = load_plan(plan_dir)
-        models = [SparseModel.of(r) for r in read_models(subject)]
+        models = read_models(subject)
         model = models[0]
-        seed = int(ctx.rng.integers(0, 2**31 - 1))
         assignment = None
         head = [f"colmap: model {subject} ({len(model.names)} registered images"
                 + (f"; {len(models)} sub-models, the largest scored)" if len(models) > 1 else ")")]
         if self.options.positions_csv:
             recorded = read_positions(ctx.resolve(self.options.positions_csv), plan.scene.origin)
             assignment = match_by_positions(model, recorded, plan.viewpoints.positions_m,
-                                            self.options.gps_error_m, seed)
+                                            self.options.gps_error_m)
             head.append(f"colmap: {len(assignment)} images matched to viewpoints by recorded position")
-        evaluation = evaluate(plan, models, self.options.score_settings(seed), ctx.child_rng(),
-                              assignment)
+        evaluation = evaluate(plan, models, self.options.score_settings(), assignment)
         out_dir.mkdir(parents=True, exist_ok=True)
-        return _finish(self.name, self.options, plan, evaluation, dict(evaluation.metrics), head,
+        return _finish(self.name, self.options, plan, [evaluation], dict(evaluation.metrics), head,
                        out_dir, [])
 
 
-def _keep(work: Path, out_dir: Path, models, keep_images: bool) -> list[Path]:
-    """Move what is worth keeping out of the work folder: the images and the largest model."""
+def _keep(work: Path, out_dir: Path, model_dir: Path | None, keep_images: bool) -> list[Path]:
+    """Move what is worth keeping out of the work folder: the images and the largest model of
+    the first run (the one the report's main numbers describe)."""
     files = []
-    if keep_images:
-        target = out_dir / "recon_images"
-        shutil.rmtree(target, ignore_errors=True)
-        shutil.move(str(work / "images"), target)
-        files.append(target)
-    if models:
-        target = out_dir / "recon_model"
-        shutil.rmtree(target, ignore_errors=True)
-        target.mkdir()
-        models[0].write_binary(target)
-        files.append(target)
+    for keep, source, name in ((keep_images, work / "images", "recon_images"),
+                               (model_dir is not None, model_dir, "recon_model")):
+        if keep:
+            target = out_dir / name
+            shutil.rmtree(target, ignore_errors=True)
+            shutil.move(str(source), target)
+            files.append(target)
     return files
 
 
-def _finish(name: str, options: ScoreOptions, plan: PlanInput, evaluation, metrics: dict,
-            head: list[str], out_dir: Path, files: list[Path]) -> CheckReport:
-    reasons = verdict(metrics, min_registered_ratio=options.min_registered_ratio,
-                      min_placed_ratio=options.min_placed_ratio, min_recall=options.min_recall)
-    metrics["passed"] = not reasons
-    metrics["failures"] = reasons
-    metrics["per_patch_completeness"] = np.round(evaluation.completeness, 4).tolist()
-    ply = write_completeness_ply(plan.patches, evaluation.completeness, out_dir / f"{name}_completeness.ply")
+def _finish(name: str, options: ScoreOptions, plan: PlanInput, evaluations: list, metrics: dict,
+            head: list[str], out_dir: Path, files: list[Path], seeds: list[int] | None = None) -> CheckReport:
+    """The verdict of every run (one per seed), the report of the first, the spread of all."""
+    limits = dict(min_registered_ratio=options.min_registered_ratio,
+                  min_placed_ratio=options.min_placed_ratio, min_recall=options.min_recall)
+    reasons = [verdict(e.metrics, **limits) for e in evaluations]
+    passed = not any(reasons)
+    metrics["passed"] = passed
+    metrics["failures"] = reasons[0]
+    if seeds is not None:
+        metrics["runs"] = [run_summary(e.metrics, s, r) for e, s, r in zip(evaluations, seeds, reasons)]
+    metrics["per_patch_completeness"] = np.round(evaluations[0].completeness, 4).tolist()
+    ply = write_completeness_ply(plan.patches, evaluations[0].completeness, out_dir / f"{name}_completeness.ply")
     report = write_json(out_dir / f"{name}_report.json", metrics)
-    lines = head + summary_lines(name, metrics, reasons) + [f"{name}: report {report}, map {ply}"]
-    return CheckReport(checker=name, passed=not reasons, metrics=metrics, lines=tuple(lines),
+    lines = head + summary_lines(name, metrics, reasons[0], metrics.get("runs"))
+    lines.append(f"{name}: report {report}, map {ply}")
+    return CheckReport(checker=name, passed=passed, metrics=metrics, lines=tuple(lines),
                        files=tuple([report, ply, *files]))

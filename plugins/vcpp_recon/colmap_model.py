@@ -1,7 +1,12 @@
-"""COLMAP sparse models: read them (text or binary) and pull out cameras, points and statistics."""
+"""COLMAP sparse models: find them, read them safely (text or binary), pull out cameras and points."""
 
 from __future__ import annotations
 
+import os
+import resource
+import subprocess
+import sys
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -9,6 +14,10 @@ import numpy as np
 import pycolmap
 
 from vcpp.errors import InputFileError
+from vcpp_recon.colmap_files import check_binary, check_camera, check_text
+from vcpp_recon.colmap_read_child import model_arrays
+
+CHILD = Path(__file__).with_name("colmap_read_child.py")
 
 MODEL_FILES = ("cameras", "images", "points3D")
 
@@ -33,63 +42,105 @@ class SparseModel:
 
     @staticmethod
     def of(reconstruction: pycolmap.Reconstruction) -> "SparseModel":
-        images = [im for im in reconstruction.images.values() if im.has_pose]
-        images.sort(key=lambda im: im.name)
-        cam_from_world = [im.cam_from_world() for im in images]
-        rotations = np.array([p.rotation.matrix().T for p in cam_from_world]).reshape(-1, 3, 3)
-        centres = np.array([im.projection_center() for im in images], float).reshape(-1, 3)
-        points = list(reconstruction.points3D.values())
-        return SparseModel(
-            names=tuple(im.name for im in images), centres_m=centres, rotations=rotations,
-            points_m=np.array([p.xyz for p in points], float).reshape(-1, 3),
-            track_lengths=np.array([p.track.length() for p in points], int),
-            mean_reprojection_error_px=float(reconstruction.compute_mean_reprojection_error())
-            if points else float("nan"))
+        return SparseModel.from_arrays(model_arrays(reconstruction))
+
+    @staticmethod
+    def from_arrays(a) -> "SparseModel":
+        return SparseModel(names=tuple(str(n) for n in a["names"]), centres_m=a["centres_m"],
+                           rotations=a["rotations"], points_m=a["points_m"],
+                           track_lengths=a["track_lengths"],
+                           mean_reprojection_error_px=float(a["reprojection_px"]))
+
+
+LAYOUTS = (".", "sparse/0", "0", "sparse", "reconstruction", "reconstruction/0",
+           "reconstruction/sparse/0")
+"""Where a model sits under the folder given: itself, COLMAP's mapper output, kapture's
+``reconstruction/`` (kapture_export_colmap), and that with COLMAP's numbering."""
+READ_TIMEOUT_S = 10.0
+READ_TIMEOUT_S_PER_MB = 0.2
+READ_MEMORY_BYTES = 1 << 30
+READ_MEMORY_PER_FILE_BYTE = 16
+"""pycolmap reads in a child process held to READ_MEMORY_BYTES of address space (a bare
+Python with pycolmap takes ~0.4 GB of it) plus 16 bytes per byte of model files, and to
+READ_TIMEOUT_S plus 0.2 s per MB."""
 
 
 def find_model_dir(path: Path) -> Path:
-    """``path`` itself, or the usual COLMAP sub-folders (``sparse/0``, ``0``) holding a model."""
+    """The folder holding the model: ``path`` itself or one of LAYOUTS under it."""
     path = Path(path)
     if not path.is_dir():
         raise InputFileError(f"{path}: COLMAP model folder not found")
-    for candidate in (path, path / "sparse" / "0", path / "0", path / "sparse"):
-        if _format(candidate) is not None:
-            return candidate
+    for candidate in LAYOUTS:
+        if _format(path / candidate) is not None:
+            return path / candidate if candidate != "." else path
     present = sorted(p.name for p in path.iterdir())[:8]
     missing = [f"{n}.txt|.bin" for n in MODEL_FILES
                if not ((path / f"{n}.txt").is_file() or (path / f"{n}.bin").is_file())]
     raise InputFileError(
         f"{path}: not a COLMAP model (missing {', '.join(missing) or 'a complete file set'}; "
-        f"found: {', '.join(present) or 'nothing'})")
+        f"found: {', '.join(present) or 'nothing'}; also looked in {', '.join(LAYOUTS[1:])})")
 
 
-def read_models(path: Path) -> list[pycolmap.Reconstruction]:
+def read_models(path: Path) -> list[SparseModel]:
     """Every model of a COLMAP project, largest first: ``path`` itself when it holds one, else
     the numbered sub-models COLMAP's mapper writes (``sparse/0``, ``sparse/1``, ... or ``0``, ``1``)."""
     path = Path(path)
-    for parent in (path / "sparse", path):
+    for parent in (path / "sparse", path / "reconstruction", path):
         subs = sorted((p for p in parent.glob("[0-9]*") if p.is_dir() and _format(p)),
                       key=lambda p: int(p.name) if p.name.isdigit() else 0)
         if subs and _format(path) is None:
             models = [read_model(p) for p in subs]
-            return sorted(models, key=lambda r: r.num_reg_images(), reverse=True)
+            return sorted(models, key=lambda m: len(m.names), reverse=True)
     return [read_model(path)]
 
 
-def read_model(path: Path) -> pycolmap.Reconstruction:
-    """A COLMAP model from a folder of cameras/images/points3D as .txt or .bin."""
+def read_model(path: Path) -> SparseModel:
+    """A COLMAP model from a folder of cameras/images/points3D as .txt or .bin: its files are
+    checked first (colmap_files), then pycolmap reads it in a child process bounded in time
+    and memory. Any problem is an InputFileError naming the file."""
     model_dir = find_model_dir(path)
-    reconstruction = pycolmap.Reconstruction()
-    try:
-        if _format(model_dir) == "bin":
-            reconstruction.read_binary(model_dir)
-        else:
-            reconstruction.read_text(model_dir)
-    except Exception as exc:  # pycolmap raises bare RuntimeError/ValueError
-        raise InputFileError(f"{model_dir}: unreadable COLMAP model ({exc})") from None
-    if reconstruction.num_reg_images() == 0:
+    fmt = _format(model_dir)
+    counts = check_binary(model_dir) if fmt == "bin" else check_text(model_dir)
+    if not counts.images:
         raise InputFileError(f"{model_dir}: the COLMAP model has no registered images")
-    return reconstruction
+    files = [model_dir / f"{n}.{fmt}" for n in (*MODEL_FILES, "rigs", "frames")]
+    size = sum(f.stat().st_size for f in files if f.is_file())
+    with tempfile.TemporaryDirectory(prefix="vcpp_model_") as tmp:
+        out = Path(tmp) / "model.npz"
+        _bounded_read(model_dir, fmt, out, size)
+        with np.load(out, allow_pickle=False) as z:
+            arrays = {k: z[k] for k in z.files}
+    for k, camera_id in enumerate(arrays["camera_ids"]):  # as pycolmap read them, again
+        params = arrays["camera_params"][k]
+        width, height = arrays["camera_sizes"][k]
+        check_camera(f"{model_dir}/cameras.{fmt}: camera {camera_id}", int(arrays["camera_models"][k]),
+                     int(width), int(height), list(params[~np.isnan(params)]))
+    model = SparseModel.from_arrays(arrays)
+    if not model.names:
+        raise InputFileError(f"{model_dir}: the COLMAP model has no registered images")
+    return model
+
+
+def _bounded_read(model_dir: Path, fmt: str, out: Path, size_bytes: int) -> None:
+    memory = READ_MEMORY_BYTES + READ_MEMORY_PER_FILE_BYTE * size_bytes
+    timeout_s = READ_TIMEOUT_S + READ_TIMEOUT_S_PER_MB * size_bytes / 1e6
+
+    def limits() -> None:
+        resource.setrlimit(resource.RLIMIT_AS, (memory, memory))
+
+    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
+    try:
+        done = subprocess.run([sys.executable, "-P", str(CHILD), str(model_dir), fmt, str(out)],
+                              capture_output=True, text=True, timeout=timeout_s,
+                              preexec_fn=limits, env=env)
+    except subprocess.TimeoutExpired:
+        raise InputFileError(f"{model_dir}: reading the COLMAP model took over {timeout_s:.0f} s") from None
+    if done.returncode != 0:
+        said = [line for line in done.stderr.strip().splitlines() if line.strip()]
+        last = said[-1] if said else f"exit {done.returncode}"
+        if "MemoryError" in done.stderr or "bad_alloc" in done.stderr or done.returncode < 0:
+            last = f"needs over {memory / 2**30:.1f} GB to read ({last})"
+        raise InputFileError(f"{model_dir}: unreadable COLMAP model ({last.removeprefix('error: ')})")
 
 
 def _format(folder: Path) -> str | None:

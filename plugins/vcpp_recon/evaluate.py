@@ -23,7 +23,9 @@ class ScoreSettings:
     tau_ratios: tuple[float, ...] = (0.01, 0.02)
     surface_samples: int = 20000
     crop_margin_ratio: float = 0.05
-    seed: int = 0
+    min_inlier_ratio: float = 0.1
+    """The fit's inlier radius never drops below this fraction of the position tolerance (a
+    noise-free model would otherwise get a radius of ~0)."""
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -35,14 +37,16 @@ class Evaluation:
 
 
 def evaluate(plan: PlanInput, models: list[SparseModel], settings: ScoreSettings,
-             rng: np.random.Generator, assignment: dict[str, int] | None = None) -> Evaluation:
+             assignment: dict[str, int] | None = None) -> Evaluation:
     """Score the largest model in ``models`` (largest first) against ``plan``. Images are the
     viewpoints their names say, or those ``assignment`` (image name -> index) gives.
 
-    The model is put in the plan frame by a RANSAC similarity between matched camera centres.
+    The model is put in the plan frame by a least-median similarity between matched camera
+    centres whose inlier radius the inliers' own scatter sets (align.py).
     Precision: share of the sparse points near the target (its box grown by crop_margin_ratio,
     above the ground) within tau of the targets' or obstacles' surface. Recall: share of
-    area-uniform samples on the patches within tau of a sparse point (Tanks and Temples)."""
+    area-uniform samples on the patches within tau of a sparse point (Tanks and Temples).
+    Deterministic (fixed sampling seed): one model gets one score however it reached here."""
     size_m = plan.target_size_m
     tol_m = settings.position_tolerance_ratio * size_m
     main = models[0] if models else None
@@ -54,7 +58,7 @@ def evaluate(plan: PlanInput, models: list[SparseModel], settings: ScoreSettings
             f"'{main.names[0]}', plan ids look like '{plan.ids[0] if plan.ids else '-'}')")
     cams, sim = _camera_scores(plan, main, matched, tol_m, settings)
     points = sim.points(main.points_m) if (sim is not None and main is not None) else np.zeros((0, 3))
-    surf, completeness = _surface_scores(plan, points, size_m, settings, rng)
+    surf, completeness = _surface_scores(plan, points, size_m, settings, np.random.default_rng(0))
     metrics = {
         "planned": len(plan.ids), "target_size_m": size_m,
         "models": _independent_models(models), "model_sizes": [len(m.names) for m in models],
@@ -90,33 +94,39 @@ def _match(main: SparseModel | None, names: "ViewpointNames | _Assigned") -> tup
 
 def _camera_scores(plan: PlanInput, main: SparseModel | None, matched: dict[int, int],
                    tol_m: float, settings: ScoreSettings) -> tuple[dict[str, Any], Similarity | None]:
+    """Per-viewpoint errors after the fit of the consistent majority; placed = within the
+    tolerances on that fit (the fit itself never uses the tolerance as its inlier radius)."""
     n = len(plan.ids)
     vp = np.array(sorted(matched), int)
-    sim = None
+    mi = np.array([matched[v] for v in vp], int)
+    fit = None
     if main is not None and len(vp) >= 3:
-        mi = np.array([matched[v] for v in vp], int)
-        sim = align_similarity(main.centres_m[mi], plan.viewpoints.positions_m[vp], tol_m,
-                               settings.seed)
-    pos_err = np.full(n, np.nan)
-    rot_err = np.full(n, np.nan)
-    if sim is not None:
-        mi = np.array([matched[v] for v in vp], int)
-        pos_err[vp] = np.linalg.norm(sim.points(main.centres_m[mi]) - plan.viewpoints.positions_m[vp], axis=1)
+        fit = align_similarity(main.centres_m[mi], plan.viewpoints.positions_m[vp], max_inlier_m=tol_m,
+                               min_inlier_m=settings.min_inlier_ratio * tol_m)
+    sim = None if fit is None else fit.similarity
+    pos_err, rot_err, inlier = np.full(n, np.nan), np.full(n, np.nan), np.zeros(n, bool)
+    if fit is not None:
+        pos_err[vp] = fit.residuals_m
         rot_err[vp] = rotation_errors_deg(sim.rotations(main.rotations[mi]), plan.viewpoints.rotations[vp])
+        inlier[vp] = fit.inliers
     registered = np.zeros(n, bool)
     registered[vp] = True
     placed = registered & (pos_err <= tol_m) & (rot_err <= settings.angle_tolerance_deg)
     status = np.where(placed, "placed", np.where(registered, "misplaced", "missing"))
     per_view = [{"id": i, "status": str(s), "position_error_m": _finite(p),
-                 "rotation_error_deg": _finite(r)}
-                for i, s, p, r in zip(plan.ids, status, pos_err, rot_err)]
+                 "rotation_error_deg": _finite(r), "fit_inlier": bool(f)}
+                for i, s, p, r, f in zip(plan.ids, status, pos_err, rot_err, inlier)]
     metrics = {
         "registered": int(registered.sum()), "registered_ratio": float(registered.mean()) if n else 0.0,
         "placed": int(placed.sum()), "placed_ratio": float(placed.mean()) if n else 0.0,
         "tolerances": {"position_m": tol_m, "angle_deg": settings.angle_tolerance_deg},
-        "alignment": None if sim is None else {
+        "alignment": None if fit is None else {
+            "method": "least-median similarity, least squares on its inliers",
             "scale": sim.scale, "rotation": sim.rotation.tolist(),
-            "translation_m": sim.translation_m.tolist()},
+            "translation_m": sim.translation_m.tolist(), "inlier_threshold_m": fit.threshold_m,
+            "inlier_sigma_m": fit.sigma_m, "inliers": int(fit.inliers.sum()),
+            "outliers": [plan.ids[v] for v, f in zip(vp, fit.inliers) if not f],
+            "inlier_rms_m": float(np.sqrt(np.mean(fit.residuals_m[fit.inliers] ** 2)))},
         "position_error_m": _summary(pos_err[registered]),
         "rotation_error_deg": _summary(rot_err[registered]),
         "missing": [i for i, s in zip(plan.ids, status) if s == "missing"],

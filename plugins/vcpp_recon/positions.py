@@ -43,18 +43,18 @@ def read_positions(path: Path, origin: GeoOrigin | None) -> dict[str, np.ndarray
 
 
 def match_by_positions(model: SparseModel, positions: dict[str, np.ndarray], planned_m: np.ndarray,
-                       gps_error_m: float, seed: int = 0) -> dict[str, int]:
-    """image name -> planned viewpoint index: the model is put in the plan frame by a RANSAC
-    similarity to the recorded positions, then each image takes the nearest planned viewpoint
+                       gps_error_m: float) -> dict[str, int]:
+    """image name -> planned viewpoint index: the model is put in the plan frame by a robust
+    similarity to the recorded positions (inlier radius at most ``gps_error_m``), then each image takes the nearest planned viewpoint
     within ``gps_error_m`` (one image per viewpoint, closest pairs first)."""
     common = [k for k, n in enumerate(model.names) if n in positions]
     if len(common) < 3:
         raise InputFileError(f"only {len(common)} model images have a recorded position (need 3)")
     recorded = np.array([positions[model.names[k]] for k in common])
-    sim = align_similarity(model.centres_m[common], recorded, gps_error_m, seed)
-    if sim is None:
+    fit = align_similarity(model.centres_m[common], recorded, max_inlier_m=gps_error_m)
+    if fit is None:
         raise InputFileError("the model's camera centres fit no similarity to the recorded positions")
-    placed = sim.points(model.centres_m)
+    placed = fit.similarity.points(model.centres_m)
     d = np.linalg.norm(placed[:, None, :] - planned_m[None, :, :], axis=2)
     rows, cols = linear_sum_assignment(np.where(d <= gps_error_m, d, 1e9))
     found = {model.names[r]: int(c) for r, c in zip(rows, cols) if d[r, c] <= gps_error_m}

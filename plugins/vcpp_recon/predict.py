@@ -33,7 +33,7 @@ class RenderSettings:
 @dataclass(frozen=True, kw_only=True, eq=False)
 class Prediction:
     plan: PlanInput
-    sfm: SfmResult
+    runs: list[SfmResult]
     camera: Camera
     kept_of_planned: tuple[int, int]
     timings_s: dict[str, float]
@@ -75,9 +75,11 @@ def render_images(plan: PlanInput, camera: Camera, image_dir: Path, settings: Re
 
 
 def predict(plan: PlanInput, work_dir: Path, render_settings: RenderSettings,
-            sfm_settings: Callable[[int], SfmSettings], rng: np.random.Generator) -> Prediction:
-    """Render the (possibly subsampled) plan into ``work_dir/images`` and reconstruct it;
-    ``sfm_settings`` gets the rendered image's longer side."""
+            sfm_settings: Callable[[int], SfmSettings], rng: np.random.Generator,
+            seeds: tuple[int, ...] = (0,), engine: Callable = run_sfm) -> Prediction:
+    """Render the (possibly subsampled) plan into ``work_dir/images`` and reconstruct it once
+    per seed with ``engine`` (run_sfm's signature); ``sfm_settings`` gets the rendered image's
+    longer side."""
     planned = len(plan.ids)
     plan = subsample(plan, render_settings.max_images)
     camera = scaled_camera(plan.camera, render_settings)
@@ -85,6 +87,7 @@ def predict(plan: PlanInput, work_dir: Path, render_settings: RenderSettings,
     start = time.perf_counter()
     names = render_images(plan, camera, work_dir / "images", render_settings, rng)
     render_s = time.perf_counter() - start
-    sfm = run_sfm(work_dir / "images", names, camera, plan.viewpoints.positions_m, work_dir, sfm_settings)
-    return Prediction(plan=plan, sfm=sfm, camera=camera, kept_of_planned=(len(names), planned),
-                      timings_s={"render": render_s, **sfm.timings_s})
+    runs = engine(work_dir / "images", names, camera, plan.viewpoints.positions_m, work_dir,
+                  sfm_settings, seeds)
+    return Prediction(plan=plan, runs=runs, camera=camera, kept_of_planned=(len(names), planned),
+                      timings_s={"render": render_s, **runs[0].timings_s})

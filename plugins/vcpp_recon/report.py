@@ -24,7 +24,31 @@ def verdict(metrics: dict[str, Any], *, min_registered_ratio: float, min_placed_
     return reasons
 
 
-def summary_lines(name: str, metrics: dict[str, Any], reasons: list[str]) -> list[str]:
+def run_summary(metrics: dict[str, Any], seed: int, reasons: list[str]) -> dict[str, Any]:
+    """One SfM run (seed) in a few numbers, for the spread over seeds."""
+    pos = metrics["position_error_m"]
+    return {"seed": seed, "passed": not reasons, "failures": reasons,
+            "registered": metrics["registered"], "placed": metrics["placed"],
+            "models": metrics["models"], "points": metrics["points"],
+            "recall": metrics["surface"][-1]["recall"] if metrics["surface"] else 0.0,
+            "median_position_error_m": pos["median"] if pos else None}
+
+
+def spread_line(name: str, runs: list[dict[str, Any]]) -> str:
+    """'registered 16-16, placed 13-16, ...' over the runs (min-max)."""
+    def span(key: str, fmt: str) -> str:
+        values = [r[key] for r in runs if r[key] is not None]
+        return "-" if not values else f"{format(min(values), fmt)}-{format(max(values), fmt)}"
+
+    seeds = [r["seed"] for r in runs]
+    return (f"{name}: {len(runs)} SfM runs (seeds {seeds[0]}..{seeds[-1]}): registered "
+            f"{span('registered', 'd')}, placed {span('placed', 'd')}, models {span('models', 'd')}, "
+            f"recall {span('recall', '.2f')}, median camera error {span('median_position_error_m', '.3f')} m")
+
+
+def summary_lines(name: str, metrics: dict[str, Any], reasons: list[str],
+                  runs: list[dict[str, Any]] | None = None) -> list[str]:
+    """The report in lines; with ``runs`` (several seeds) the spread and 'PASSED in k/n'."""
     m, tol = metrics, metrics["tolerances"]
     reproj = m["mean_reprojection_error_px"]
     track = m["mean_track_length"]
@@ -38,8 +62,11 @@ def summary_lines(name: str, metrics: dict[str, Any], reasons: list[str]) -> lis
         lines.append(f"{name}: no similarity aligns the model to the plan (needs 3 or more "
                      f"registered cameras not in a line), so no image counts as placed")
     if pos:
+        fit = m["alignment"]
         lines.append(f"{name}: camera error median {pos['median']:.3f} m / {rot['median']:.2f} deg, "
-                     f"max {pos['max']:.3f} m / {rot['max']:.2f} deg")
+                     f"max {pos['max']:.3f} m / {rot['max']:.2f} deg; fit on {fit['inliers']} of "
+                     f"{m['registered']} cameras (inlier radius {fit['inlier_threshold_m']:.3f} m, "
+                     f"rms {fit['inlier_rms_m']:.3f} m)")
     for row in m["surface"]:
         # per-part groups ("part3/north") go to the JSON only: a city block has hundreds
         sides = ", ".join(f"{k} {v:.2f}" for k, v in row["recall_by_side"].items() if "/" not in k)
@@ -49,7 +76,14 @@ def summary_lines(name: str, metrics: dict[str, Any], reasons: list[str]) -> lis
         if m[key]:
             shown = ", ".join(str(x) for x in m[key][:20]) + (" ..." if len(m[key]) > 20 else "")
             lines.append(f"{name}: {key.replace('_', ' ')} ({len(m[key])}): {shown}")
-    lines.append(f"{name}: " + ("PASSED" if not reasons else "FAILED: " + "; ".join(reasons)))
+    if not runs:
+        lines.append(f"{name}: " + ("PASSED" if not reasons else "FAILED: " + "; ".join(reasons)))
+        return lines
+    ok = sum(r["passed"] for r in runs)
+    lines.append(spread_line(name, runs))
+    failed = [f"seed {r['seed']}: {'; '.join(r['failures'])}" for r in runs if not r["passed"]]
+    lines.append(f"{name}: " + (f"PASSED in {ok}/{len(runs)}" if ok == len(runs) else
+                                f"FAILED (passed in {ok}/{len(runs)}): " + " | ".join(failed)))
     return lines
 
 

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import shutil
 import time
-from dataclasses import dataclass, field
+from contextlib import contextmanager
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Literal
 
@@ -13,6 +15,7 @@ import pycolmap
 from vcpp import progress
 from vcpp.errors import StageError
 from vcpp.model.camera import Camera
+from vcpp_recon.colmap_model import SparseModel
 
 MIN_INLIERS = 15
 """COLMAP's default minimum of inlier matches for a verified pair."""
@@ -20,13 +23,30 @@ Matching = Literal["auto", "exhaustive", "sequential", "spatial"]
 
 
 @dataclass(frozen=True, kw_only=True)
+class MapperSettings:
+    """The incremental mapper's thresholds, named as the `recon` check's options; COLMAP's
+    defaults (pycolmap 4.2 ``IncrementalMapperOptions``, COLMAP 3.8 ``--Mapper.*``) except
+    where a reason is given. init_min_inliers / register_min_inliers: inlier matches to start
+    a model / register an image (init_min_num_inliers / abs_pose_min_num_inliers)."""
+
+    init_min_inliers: int = 100
+    init_min_tri_angle_deg: float = 16.0
+    register_min_inliers: int = 30
+    register_min_inlier_ratio: float = 0.25
+    min_num_matches: int = 15
+    min_model_size: int = 3
+    """COLMAP: 10. The check counts every partial model (a plan that splits must say so), and
+    three images is the least a similarity to the plan can be fitted to."""
+
+
+@dataclass(frozen=True, kw_only=True)
 class SfmSettings:
     """``matching='auto'``: exhaustive up to ``exhaustive_max_images``, then spatial pairing with
     the planned positions (``neighbours`` nearest each). ``position_priors`` also makes the
     mapper use the planned positions (sigma ``prior_sigma_m``), so the model comes out metric.
-    ``init_min_inliers`` / ``register_min_inliers``: inlier matches to start a model / register
-    an image. ``upsample``: SIFT starts on a 2x upsampled image (COLMAP's default; finds the
-    small features of small images, costs about 2x extraction time)."""
+    ``upsample``: SIFT starts on a 2x upsampled image (COLMAP's default; finds the small
+    features of small images, costs about 2x extraction time). ``seed`` seeds every RANSAC and
+    the mapper; ``threads`` = 1 makes a run repeatable bit for bit (BENCHMARKS.md)."""
 
     max_features: int = 2000
     peak_threshold: float = 0.004
@@ -36,50 +56,90 @@ class SfmSettings:
     neighbours: int = 20
     position_priors: bool = False
     prior_sigma_m: float = 0.5
-    init_min_inliers: int = 50
-    register_min_inliers: int = 15
-    threads: int = 2
+    mapper: MapperSettings = MapperSettings()
+    rematch: bool = False
+    threads: int = 1
     seed: int = 0
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
 class SfmResult:
-    """``models`` largest first; ``matching`` says which pairing was run."""
+    """``models`` largest first, the largest also written to ``model_dir`` (None: no model);
+    ``matching`` says which pairing was run."""
 
-    models: list[pycolmap.Reconstruction]
+    models: list[SparseModel]
+    model_dir: Path | None
     matching: str
     verified_pairs: int
     upsampled: bool
+    seed: int = 0
     timings_s: dict[str, float] = field(default_factory=dict)
 
 
 def run_sfm(image_dir: Path, names: list[str], camera: Camera, positions_m: np.ndarray,
-            work_dir: Path, settings: SfmSettings) -> SfmResult:
-    """Reconstruct the images ``names`` in ``image_dir`` (all taken with ``camera``)."""
-    pycolmap.logging.minloglevel = 2  # COLMAP logs every step at INFO; keep warnings and errors
-    pycolmap.set_random_seed(settings.seed)
-    database = work_dir / "database.db"
-    database.unlink(missing_ok=True)
-    timings: dict[str, float] = {}
-    with progress.current().bar(len(names), f"sfm: extracting features of {len(names)} images",
-                                unit=" images") as bar:
+            work_dir: Path, settings: SfmSettings, seeds: tuple[int, ...] = (0,)) -> list[SfmResult]:
+    """Reconstruct the images ``names`` in ``image_dir`` (all taken with ``camera``) once per
+    seed. Features are extracted once (SIFT is deterministic); matching, whose geometric
+    verification is randomised, runs once with the first seed, or for every seed with
+    ``settings.rematch``; the mapper runs for every seed."""
+    work_dir.mkdir(parents=True, exist_ok=True)
+    features = work_dir / "features.db"
+    features.unlink(missing_ok=True)
+    with quiet_colmap(), progress.current().bar(
+            len(names) * len(seeds), f"sfm: extracting features of {len(names)} images",
+            unit=" images") as bar:
         start = time.perf_counter()
-        _extract(database, image_dir, names, camera, settings)
-        timings["extract"] = time.perf_counter() - start
-        matching = _pairing(len(names), settings)
+        _extract(features, image_dir, names, camera, settings)
+        timings = {"extract": time.perf_counter() - start}
+        matching = pairing(len(names), settings)
         if matching == "spatial" or settings.position_priors:
-            _write_priors(database, dict(zip(names, positions_m)), settings.prior_sigma_m)
-        bar.describe(f"sfm: matching ({matching})")
-        start = time.perf_counter()
-        _match(database, matching, settings)
-        timings["match"] = time.perf_counter() - start
-        pairs = _verified_pairs(database)
-        bar.describe("sfm: registering images")
-        start = time.perf_counter()
-        models = _map(database, image_dir, work_dir / "sparse", names, settings, on_image=bar.update)
-        timings["map"] = time.perf_counter() - start
-    return SfmResult(models=models, matching=matching, verified_pairs=pairs,
-                     upsampled=settings.upsample, timings_s=timings)
+            _write_priors(features, dict(zip(names, positions_m)), settings.prior_sigma_m)
+        results = []
+        for k, seed in enumerate(seeds):
+            run = replace(settings, seed=seed)
+            pycolmap.set_random_seed(seed)
+            database = work_dir / f"database_{seed}.db"
+            if k == 0 or settings.rematch:
+                bar.describe(f"sfm: matching ({matching}), seed {k + 1} of {len(seeds)}")
+                shutil.copyfile(features, database)
+                start = time.perf_counter()
+                _match(database, matching, run)
+                timings["match"] = time.perf_counter() - start
+                matched = database
+            else:
+                shutil.copyfile(matched, database)
+            bar.describe(f"sfm: registering images, seed {k + 1} of {len(seeds)}")
+            start = time.perf_counter()
+            found = _map(database, image_dir, work_dir / f"sparse_{seed}", names, run,
+                         on_image=bar.update)
+            timings["map"] = time.perf_counter() - start
+            results.append(_result(found, work_dir / f"sparse_{seed}", run, matching,
+                                   _verified_pairs(database), dict(timings)))
+    return results
+
+
+def _result(found: list[pycolmap.Reconstruction], out_dir: Path, settings: SfmSettings,
+            matching: str, pairs: int, timings_s: dict[str, float]) -> SfmResult:
+    model_dir = None
+    if found:
+        model_dir = out_dir / "largest"
+        model_dir.mkdir()
+        found[0].write_binary(model_dir)
+    return SfmResult(models=[SparseModel.of(r) for r in found], model_dir=model_dir,
+                     matching=matching, verified_pairs=pairs, upsampled=settings.upsample,
+                     seed=settings.seed, timings_s=timings_s)
+
+
+@contextmanager
+def quiet_colmap():
+    """COLMAP logs every step, and its failures ("Failed to create any sparse model") at ERROR,
+    through glog on stderr; the check reports what matters itself, so only FATAL gets through."""
+    before = pycolmap.logging.minloglevel
+    pycolmap.logging.minloglevel = 3
+    try:
+        yield
+    finally:
+        pycolmap.logging.minloglevel = before
 
 
 def _extract(database: Path, image_dir: Path, names: list[str], camera: Camera,
@@ -97,7 +157,7 @@ def _extract(database: Path, image_dir: Path, names: list[str], camera: Camera,
                               device=pycolmap.Device.cpu)
 
 
-def _pairing(n_images: int, settings: SfmSettings) -> str:
+def pairing(n_images: int, settings: SfmSettings) -> str:
     if settings.matching != "auto":
         return settings.matching
     return "exhaustive" if n_images <= settings.exhaustive_max_images else "spatial"
@@ -145,7 +205,8 @@ def _map(database: Path, image_dir: Path, out_dir: Path, names: list[str],
     options = pycolmap.IncrementalPipelineOptions()
     options.num_threads = settings.threads
     options.random_seed = settings.seed
-    options.min_model_size = 3
+    options.mapper.random_seed = settings.seed
+    options.triangulation.random_seed = settings.seed
     # The plan's intrinsics are exact: hold them fixed in every bundle adjustment and pose fit.
     options.ba_refine_focal_length = False
     options.ba_refine_principal_point = False
@@ -153,10 +214,13 @@ def _map(database: Path, image_dir: Path, out_dir: Path, names: list[str],
     options.mapper.abs_pose_refine_focal_length = False
     options.mapper.abs_pose_refine_extra_params = False
     options.use_prior_position = settings.position_priors
-    # COLMAP's defaults (100 / 30) suit 12-megapixel photos; small synthetic views have fewer
-    # features, so the thresholds scale down with them (options of the recon checker).
-    options.mapper.init_min_num_inliers = settings.init_min_inliers
-    options.mapper.abs_pose_min_num_inliers = settings.register_min_inliers
+    m = settings.mapper
+    options.min_model_size = m.min_model_size
+    options.min_num_matches = m.min_num_matches
+    options.mapper.init_min_num_inliers = m.init_min_inliers
+    options.mapper.init_min_tri_angle = m.init_min_tri_angle_deg
+    options.mapper.abs_pose_min_num_inliers = m.register_min_inliers
+    options.mapper.abs_pose_min_inlier_ratio = m.register_min_inlier_ratio
     out_dir.mkdir(parents=True, exist_ok=True)
     try:
         found = pycolmap.incremental_mapping(database, image_dir, out_dir, options,

@@ -82,7 +82,8 @@ def build_parser(plugins, chosen: str | None = None) -> argparse.ArgumentParser:
     c.add_argument("subject", type=Path, help="what is checked: a plan folder, a model folder or file")
     c.add_argument("--plan", type=Path, default=None, help="plan folder the subject is judged against")
     c.add_argument("-o", "--out", type=Path, default=None,
-                   help="report folder (default SUBJECT/checks/NAME, or beside SUBJECT when it is a file)")
+                   help="report folder (default PLAN/checks/NAME with --plan, else SUBJECT/checks/NAME, "
+                        "or beside SUBJECT when it is a file)")
     c.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="checker option (TOML value), repeatable; `vcpp stages checkers NAME` lists them")
     c.add_argument("--seed", type=int, default=0, help="random seed of the checker's context")
@@ -178,13 +179,22 @@ def cmd_check(args, plugins) -> int:
     checker = make_stage(plugins.checkers, StageSpec(kind="checks", name=args.checker, options=options, where="check"))
     if not args.subject.exists():
         raise VcppError(f"not found: {args.subject}")
-    base = args.subject if args.subject.is_dir() else args.subject.parent
+    # judged against a plan, the subject (e.g. the user's COLMAP model) is not written into
+    base = args.plan if args.plan is not None else (
+        args.subject if args.subject.is_dir() else args.subject.parent)
     out = args.out or (base / "checks" / args.checker)
+    created = [p for p in (out.parent, out) if not p.exists()]
     out.mkdir(parents=True, exist_ok=True)
     ctx = StageContext(mission_dir=Path.cwd(), rng=np.random.default_rng(args.seed),
                        progress=Progress.auto(args.quiet))
-    with ctx.progress.activate():
-        report = checker.check(args.subject, args.plan, out, ctx)
+    try:
+        with ctx.progress.activate():
+            report = checker.check(args.subject, args.plan, out, ctx)
+    except BaseException:
+        for folder in reversed(created):  # a refused input leaves no empty report folder behind
+            if folder.is_dir() and not any(folder.iterdir()):
+                folder.rmdir()
+        raise
     write_report(report, out)
     print(f"check {report.checker}: {'passed' if report.passed else 'FAILED'}")
     for line in report.lines:

@@ -120,7 +120,8 @@ def _walk(path: Path, record, min_record_bytes: int) -> None:
     r = _Reader(path)
     (count,) = r.take("<Q")
     if count * min_record_bytes > len(r.data):
-        raise InputFileError(f"{path}: declares {count} records, far more than its {len(r.data)} bytes hold")
+        raise InputFileError(f"{path}: truncated or corrupt ({count} records declared, its "
+                             f"{len(r.data)} bytes hold at most {len(r.data) // min_record_bytes})")
     for _ in range(count):
         record(r)
     if r.at != len(r.data):

@@ -81,7 +81,11 @@ def summary_lines(name: str, metrics: dict[str, Any], reasons: list[str],
         return lines
     ok = sum(r["passed"] for r in runs)
     lines.append(spread_line(name, runs))
-    failed = [f"seed {r['seed']}: {'; '.join(r['failures'])}" for r in runs if not r["passed"]]
+    by_reasons: dict[str, list[str]] = {}
+    for r in runs:
+        if not r["passed"]:
+            by_reasons.setdefault("; ".join(r["failures"]), []).append(str(r["seed"]))
+    failed = [f"seed{'s' if len(s) > 1 else ''} {', '.join(s)}: {why}" for why, s in by_reasons.items()]
     lines.append(f"{name}: " + (f"PASSED in {ok}/{len(runs)}" if ok == len(runs) else
                                 f"FAILED (passed in {ok}/{len(runs)}): " + " | ".join(failed)))
     return lines

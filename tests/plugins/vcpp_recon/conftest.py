@@ -83,10 +83,12 @@ def ring_plan(tmp_path: Path) -> Path:
 
 
 def synthetic_model(plan: PlanInput, keep: np.ndarray, model_from_plan: Similarity,
-                    point_mask=None, n_points: int = 3000, names=None, seed: int = 0) -> pycolmap.Reconstruction:
+                    point_mask=None, n_points: int = 3000, names=None, seed: int = 0,
+                    centre_offsets_m: np.ndarray | None = None) -> pycolmap.Reconstruction:
     """Cameras ``keep`` of the plan and points sampled on the patches (optionally only where
     ``point_mask(points)`` is True), all moved into a model frame by ``model_from_plan``.
-    Each point is observed by every kept camera it projects into (no occlusion test)."""
+    Each point is observed by every kept camera it projects into (no occlusion test).
+    ``centre_offsets_m`` (len(keep), 3): errors added to the camera centres (plan frame)."""
     rng = np.random.default_rng(seed)
     points = sample_patches(plan.patches, rng, n_points).points_m
     if point_mask is not None:
@@ -107,7 +109,8 @@ def synthetic_model(plan: PlanInput, keep: np.ndarray, model_from_plan: Similari
         image = pycolmap.Image(name=name, keypoints=np.stack([u[seen], v[seen]], axis=1),
                                camera_id=1, image_id=image_id)
         r_m = model_from_plan.rotation @ r
-        c_m = model_from_plan.points(c[None])[0]
+        offset = 0.0 if centre_offsets_m is None else centre_offsets_m[image_id - 1]
+        c_m = model_from_plan.points((c + offset)[None])[0]
         rec.add_image_with_trivial_frame(image, pycolmap.Rigid3d(
             pycolmap.Rotation3d(r_m.T), -r_m.T @ c_m))
         for idx, p in enumerate(seen):
@@ -119,7 +122,7 @@ def synthetic_model(plan: PlanInput, keep: np.ndarray, model_from_plan: Similari
     return rec
 
 
-@pytest.fixture(name="synthetic_model")
+@pytest.fixture(scope="session", name="synthetic_model")
 def synthetic_model_fixture():
     return synthetic_model
 

@@ -212,3 +212,45 @@ def test_recon_on_a_plan_without_viewpoints_is_reported(tmp_path, write_plan):
     plan = write_plan(tmp_path / "plan", np.zeros((0, 3)), np.zeros((0, 3, 3)))
     with pytest.raises(InputFileError, match="the plan has no viewpoints to check"):
         ReconChecker().check(plan, None, tmp_path / "out", ctx())
+
+
+def test_three_cameras_0_7_m_off_in_a_noisy_model_are_reported_misplaced(ring_plan, tmp_path, synthetic_model):
+    """Issue 18: the fit must be the consistent majority's, so the three keep their 0.7 m error
+    (a fit with the 0.4 m tolerance as inlier radius spread it over every camera)."""
+    plan = load_plan(ring_plan)
+    offsets = np.random.default_rng(4).normal(scale=0.03, size=(36, 3))
+    off = [5, 6, 7]
+    offsets[off] += [0.0, 0.0, 0.7]
+    model = write(synthetic_model(plan, np.arange(36), MODEL_FROM_PLAN, centre_offsets_m=offsets),
+                  tmp_path / "m", True)
+    report = ColmapChecker().check(model, ring_plan, tmp_path / "out", ctx())
+    m = report.metrics
+    assert m["misplaced"] == [plan.ids[k] for k in off] and m["placed"] == 33
+    errors = np.array([v["position_error_m"] for v in m["viewpoints"]])
+    assert np.all(np.abs(errors[off] - 0.7) < 0.15) and np.all(np.delete(errors, off) < 0.2)
+    fit = m["alignment"]
+    assert set(fit["outliers"]) >= {plan.ids[k] for k in off} and fit["inliers"] >= 30
+    assert 0.02 < fit["inlier_sigma_m"] < 0.05 and fit["inlier_threshold_m"] < 0.2
+    assert [v["fit_inlier"] for v in m["viewpoints"]][5:8] == [False] * 3
+    assert any("misplaced (3): vp0005, vp0006, vp0007" in line for line in report.lines)
+    assert any("fit on" in line and "inlier radius" in line for line in report.lines)
+
+
+def test_the_same_noisy_model_scores_the_same_whatever_the_seed(ring_plan, tmp_path, synthetic_model):
+    plan = load_plan(ring_plan)
+    offsets = np.random.default_rng(8).normal(scale=0.1, size=(36, 3))
+    model = write(synthetic_model(plan, np.arange(36), MODEL_FROM_PLAN, centre_offsets_m=offsets),
+                  tmp_path / "m", True)
+    reports = [ColmapChecker().check(model, ring_plan, tmp_path / f"out{s}",
+                                     StageContext(mission_dir=Path("."), rng=np.random.default_rng(s)))
+               for s in (1, 2)]
+    a, b = (r.metrics for r in reports)
+    assert a["viewpoints"] == b["viewpoints"] and a["surface"] == b["surface"]
+    assert a["position_error_m"] == b["position_error_m"]
+
+
+def test_a_model_in_kaptures_reconstruction_folder_is_found(ring_plan, tmp_path, synthetic_model):
+    plan = load_plan(ring_plan)
+    write(synthetic_model(plan, np.arange(36), MODEL_FROM_PLAN), tmp_path / "kapture" / "reconstruction", False)
+    report = ColmapChecker().check(tmp_path / "kapture", ring_plan, tmp_path / "out", ctx())
+    assert report.metrics["placed"] == 36

@@ -1,7 +1,7 @@
 """Whole prediction (render -> SfM -> scores) on a box building, and degraded plans scoring lower.
 
-Each run renders 18-36 views at 400 x 300 and runs pycolmap; COLMAP varies slightly from run to
-run (threads, RANSAC), so the assertions have margins."""
+Each run renders 18-36 views at 400 x 300 and runs pycolmap; COLMAP varies slightly from seed to
+seed (RANSAC), so the assertions have margins."""
 
 from __future__ import annotations
 
@@ -12,11 +12,13 @@ import numpy as np
 import pytest
 
 from vcpp.stages import StageContext
-from vcpp_recon.checkers import ReconChecker
+from vcpp_recon.checkers import ColmapChecker, ReconChecker
 from vcpp_recon.options import ReconOptions
 
 pytestmark = pytest.mark.slow
-OPTIONS = ReconOptions()
+# 400 x 300 renders hold a quarter of the features of the 800 x 600 ones the missions check
+# with: COLMAP's mapper thresholds (100 / 30 inliers) halved to match; two seeds, the spread
+OPTIONS = ReconOptions(init_min_inliers=50, register_min_inliers=15, repeats=2)
 WALLS = ("north", "east", "south", "west")
 
 
@@ -57,6 +59,28 @@ def test_report_files_are_written(full):
     assert not [p for p in folder.iterdir() if p.name.startswith("vcpp_recon_")]  # work folder gone
 
 
+def test_two_seeds_are_reported_with_their_spread_and_the_verdict_counts_them(full):
+    runs = full.metrics["runs"]
+    assert len(runs) == 2 and runs[1]["seed"] == runs[0]["seed"] + 1
+    assert full.passed == all(r["passed"] for r in runs)
+    assert any(line.startswith("recon: 2 SfM runs (seeds") for line in full.lines)
+    ok = sum(r["passed"] for r in runs)
+    assert f"in {ok}/2" in full.lines[-2]
+
+
+def test_check_colmap_scores_the_kept_model_exactly_as_recon_did(full, tmp_path):
+    folder = Path(full.files[0]).parent
+    again = ColmapChecker().check(folder / "recon_model", folder.parent / "plan", tmp_path,
+                                  StageContext(mission_dir=tmp_path, rng=np.random.default_rng(99)))
+    a, b = full.metrics, again.metrics
+    assert again.passed == (not a["runs"][0]["failures"])
+    assert [v["status"] for v in a["viewpoints"]] == [v["status"] for v in b["viewpoints"]]
+    errors = [[v["position_error_m"] or -1.0 for v in m["viewpoints"]] for m in (a, b)]
+    assert np.allclose(errors[0], errors[1], rtol=1e-9, atol=1e-12)
+    assert a["position_error_m"]["median"] == pytest.approx(b["position_error_m"]["median"], rel=1e-9)
+    assert a["surface"][-1]["recall"] == pytest.approx(b["surface"][-1]["recall"], abs=1e-9)
+
+
 def test_dropping_every_other_viewpoint_breaks_registration(tmp_path_factory, write_plan, ring_views, full):
     positions, rotations = ring_views
     half = predict(write_plan, tmp_path_factory.mktemp("half"), positions[::2], rotations[::2])
@@ -78,7 +102,8 @@ def test_dropping_the_views_of_one_facade_leaves_it_unreconstructed(tmp_path_fac
 
 def test_spatial_matching_with_position_priors_gives_a_metric_model(tmp_path, write_plan, ring_views):
     plan = write_plan(tmp_path / "plan", *ring_views)
-    options = ReconOptions(matching="spatial", position_priors=True, keep_images=False)
+    options = ReconOptions(matching="spatial", position_priors=True, keep_images=False,
+                           init_min_inliers=50, register_min_inliers=15)
     report = ReconChecker(options).check(plan, None, tmp_path / "out",
                                          StageContext(mission_dir=tmp_path, rng=np.random.default_rng(3)))
     m = report.metrics
@@ -88,3 +113,22 @@ def test_spatial_matching_with_position_priors_gives_a_metric_model(tmp_path, wr
     assert m["alignment"]["scale"] == pytest.approx(1.0, abs=0.01)
     assert np.allclose(m["alignment"]["translation_m"], 0.0, atol=0.5)
     assert not (tmp_path / "out" / "recon_images").exists()
+
+
+def test_the_colmap_program_gives_a_second_opinion_scored_the_same_way(tmp_path, write_plan, ring_views, full):
+    """engine = "colmap-cli": Debian's COLMAP 3.8 instead of pycolmap, same images, same scoring."""
+    import shutil
+
+    if shutil.which("colmap") is None:
+        pytest.skip("the colmap program is not installed")
+    plan = write_plan(tmp_path / "plan", *ring_views)
+    options = ReconOptions(engine="colmap-cli", init_min_inliers=50, register_min_inliers=15,
+                           keep_images=False)
+    report = ReconChecker(options).check(plan, None, tmp_path / "out",
+                                         StageContext(mission_dir=tmp_path, rng=np.random.default_rng(11)))
+    m = report.metrics
+    assert m["engine"] == "colmap-cli" and m["matching"] == "exhaustive"
+    assert m["registered_ratio"] >= 0.85 and m["models"] == 1 and m["placed_ratio"] >= 0.85
+    assert m["alignment"]["inliers"] >= 25 and tau2(report)["recall"] > 0.4
+    assert report.passed == full.passed  # the reference implementation agrees with pycolmap
+    assert (tmp_path / "out" / "recon_model" / "images.bin").is_file()

@@ -98,6 +98,10 @@ def test_completeness_colours_run_red_to_green():
     ({"min_recall": 2.0}, "min_recall: must be in"),
     ({"threads": 0}, "threads: must be positive"),
     ({"colour": 1}, "unknown key 'colour'"),
+    ({"engine": "meshroom"}, "is not one of"),
+    ({"repeats": 0}, "repeats: must be positive"),
+    ({"min_model_size": 2}, "min_model_size: need at least 3"),
+    ({"register_min_inlier_ratio": 1.5}, "register_min_inlier_ratio: must be in"),
 ])
 def test_impossible_options_are_refused_with_the_key(table, message):
     with pytest.raises(MissionError, match=message):
@@ -105,6 +109,34 @@ def test_impossible_options_are_refused_with_the_key(table, message):
 
 
 def test_score_options_are_a_subset_of_recon_options():
-    assert parse_options(ScoreOptions, {"tau_ratios": [0.02, 0.01]}, "c").score_settings(0).tau_ratios == (0.01, 0.02)
+    assert parse_options(ScoreOptions, {"tau_ratios": [0.02, 0.01]}, "c").score_settings().tau_ratios == (0.01, 0.02)
     with pytest.raises(MissionError, match="unknown key 'image_scale'"):
         parse_options(ScoreOptions, {"image_scale": 0.5}, "checks.colmap")
+
+
+def test_mapper_thresholds_are_options_with_colmaps_defaults():
+    import pycolmap
+
+    colmap = pycolmap.IncrementalPipelineOptions()
+    mapper = ReconOptions().sfm_settings(800).mapper
+    assert mapper.init_min_inliers == colmap.mapper.init_min_num_inliers == 100
+    assert mapper.register_min_inliers == colmap.mapper.abs_pose_min_num_inliers == 30
+    assert mapper.register_min_inlier_ratio == colmap.mapper.abs_pose_min_inlier_ratio
+    assert mapper.init_min_tri_angle_deg == colmap.mapper.init_min_tri_angle
+    assert mapper.min_num_matches == colmap.min_num_matches
+    assert mapper.min_model_size == 3 != colmap.min_model_size  # the one change, said why in sfm.py
+    changed = parse_options(ReconOptions, {"init_min_inliers": 50, "register_min_inliers": 15}, "c")
+    assert changed.sfm_settings(800).mapper.init_min_inliers == 50
+    assert changed.sfm_settings(800).mapper.register_min_inliers == 15
+
+
+def test_check_recon_accepts_mapper_settings_on_the_command_line(tmp_path):
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-m", "vcpp.cli", "check", "recon", str(tmp_path),
+                           "--set", "init_min_inliers=100", "--set", "register_min_inliers=30"],
+                          capture_output=True, text=True, timeout=120)
+    # the options are taken; the (empty) folder is what is refused
+    assert done.returncode == 2 and "not a plan folder" in done.stderr, done.stderr
+    assert not (tmp_path / "checks").exists()

@@ -1,7 +1,11 @@
-"""Benchmark of the `recon` check: a box building, ~40 planned views at 800 x 600, end to end.
+"""Benchmark of the `recon` check: a box building, ~40 planned views at 800 x 600, end to end,
+or the checks of missions (planned, then checked as `vcpp plan` does).
 
 Usage: python tools/bench_recon.py [--views 40] [--width 800] [--height 600] [--repeat 1]
-Prints per-stage wall times (median over repeats), the process CPU time, and the scores."""
+           [--seeds 5] [--json tools/results/recon/box.json]
+       python tools/bench_recon.py --missions missions/50_*.toml ... [--json FILE]
+Prints per-stage wall times (median over repeats), the process CPU time, and the scores; with
+--seeds N every check runs N SfM seeds (repeats = N, rematch) and each seed's scores are kept."""
 
 from __future__ import annotations
 
@@ -60,16 +64,41 @@ def run_once(args) -> dict:
     checker_cls = load_plugins().checkers.get("recon")
     options = checker_cls.Options(max_image_side_px=max(args.width, args.height),
                                   max_features=args.features,
-                                  sift_upsample_below_px=10**6 if args.upsample else 1)
+                                  sift_upsample_below_px=10**6 if args.upsample else 1,
+                                  repeats=args.seeds, rematch=args.seeds > 1, threads=args.threads,
+                                  init_min_inliers=args.init_min_inliers,
+                                  register_min_inliers=args.register_min_inliers, keep_images=False)
     with tempfile.TemporaryDirectory() as tmp:
         plan = box_plan(Path(tmp) / "plan", args.views, args.width, args.height)
         cpu0, wall0 = os.times(), time.perf_counter()
         report = checker_cls(options).check(plan, None, Path(tmp) / "out",
                                             StageContext(mission_dir=Path(tmp), rng=np.random.default_rng(1)))
         wall, cpu1 = time.perf_counter() - wall0, os.times()
+    return record(report, wall, (cpu1.user - cpu0.user) + (cpu1.system - cpu0.system))
+
+
+def run_mission(path: Path) -> dict:
+    """Plan the mission and run its checks as `vcpp plan` does; the recon check's record."""
+    from vcpp.model.mission import load_mission
+    from vcpp.outputs import run_checks, write_outputs
+    from vcpp.pipeline import context, run
+
+    plugins = load_plugins()
+    mission = load_mission(path)
+    with tempfile.TemporaryDirectory() as tmp:
+        plan = run(mission, plugins)
+        write_outputs(plan, Path(tmp), plugins)
+        cpu0, wall0 = os.times(), time.perf_counter()
+        (report,) = [r for r in run_checks(plan, Path(tmp), plugins, context(mission)) if r.checker == "recon"]
+        wall, cpu1 = time.perf_counter() - wall0, os.times()
+    return {"mission": path.name, **record(report, wall, (cpu1.user - cpu0.user) + (cpu1.system - cpu0.system))}
+
+
+def record(report, wall: float, cpu: float) -> dict:
     m = report.metrics
     score_s = wall - sum(m["timings_s"].values())
-    return {"wall_s": wall, "cpu_s": (cpu1.user - cpu0.user) + (cpu1.system - cpu0.system),
+    return {"wall_s": wall, "cpu_s": cpu, "passed": report.passed, "verdict": report.lines[-2],
+            "runs": m.get("runs", []), "load_average": os.getloadavg()[0],
             **{f"{k}_s": v for k, v in m["timings_s"].items()}, "score_s": score_s,
             "registered": m["registered"], "placed": m["placed"], "models": m["models"],
             "points": m["points"], "recall_2pct": m["surface"][-1]["recall"],
@@ -85,14 +114,36 @@ def main() -> None:
     parser.add_argument("--features", type=int, default=2000)
     parser.add_argument("--upsample", action="store_true", help="SIFT on 2x upsampled images")
     parser.add_argument("--repeat", type=int, default=1)
+    parser.add_argument("--seeds", type=int, default=1, help="SfM seeds per check (repeats, rematch)")
+    parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--init-min-inliers", type=int, default=100)
+    parser.add_argument("--register-min-inliers", type=int, default=30)
+    parser.add_argument("--missions", type=Path, nargs="*", default=None)
+    parser.add_argument("--json", type=Path, default=None, help="write the raw records here")
     args = parser.parse_args()
+    if args.missions:
+        records = [run_mission(m) for m in args.missions]
+        for r in records:
+            print(f"{r['mission']}: {r['verdict']}  (wall {r['wall_s']:.0f} s, CPU {r['cpu_s']:.0f} s, load {r['load_average']:.1f})")
+            for run in r["runs"]:
+                print(f"  seed {run['seed']}: registered {run['registered']}, placed {run['placed']}, "
+                      f"models {run['models']}, recall {run['recall']:.3f}, median error {run['median_position_error_m']}")
+        write_records(args.json, records)
+        return
     runs = [run_once(args) for _ in range(args.repeat)]
+    write_records(args.json, runs)
     print(f"recon benchmark: {args.views} views at {args.width}x{args.height}, "
           f"{args.features} SIFT features max{', 2x upsampled' if args.upsample else ''}, {args.repeat} run(s); load average {os.getloadavg()[0]:.1f}")
     for key in runs[0]:
-        values = [r[key] for r in runs if r[key] is not None]
+        values = [r[key] for r in runs if isinstance(r[key], (int, float)) and r[key] is not None]
         if values:
             print(f"  {key:26s} median {statistics.median(values):10.3f}   runs {[round(v, 3) for v in values]}")
+
+
+def write_records(path: Path | None, records: list[dict]) -> None:
+    if path is not None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(records, indent=1, default=float))
 
 
 if __name__ == "__main__":

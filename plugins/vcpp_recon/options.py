@@ -66,7 +66,7 @@ class ReconOptions(ScoreOptions):
     exhaustive_max_images: int = 60
     neighbours: int = 20
     position_priors: bool = False
-    threads: int = 1
+    threads: int = 2
     init_min_inliers: int = MapperSettings.init_min_inliers
     init_min_tri_angle_deg: float = MapperSettings.init_min_tri_angle_deg
     register_min_inliers: int = MapperSettings.register_min_inliers

@@ -46,7 +46,7 @@ class SfmSettings:
     mapper use the planned positions (sigma ``prior_sigma_m``), so the model comes out metric.
     ``upsample``: SIFT starts on a 2x upsampled image (COLMAP's default; finds the small
     features of small images, costs about 2x extraction time). ``seed`` seeds every RANSAC and
-    the mapper; ``threads`` = 1 makes a run repeatable bit for bit (BENCHMARKS.md)."""
+    the mapper; how much the result moves with it is what the check's ``repeats`` measure."""
 
     max_features: int = 2000
     peak_threshold: float = 0.004
@@ -58,7 +58,7 @@ class SfmSettings:
     prior_sigma_m: float = 0.5
     mapper: MapperSettings = MapperSettings()
     rematch: bool = False
-    threads: int = 1
+    threads: int = 2
     seed: int = 0
 
 

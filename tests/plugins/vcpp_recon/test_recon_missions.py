@@ -1,7 +1,12 @@
-"""Missions 50-52: plan with a `recon` check and the `colmap` exporter wired in."""
+"""Missions 50-52: plan with a `recon` check and the `colmap` exporter wired in; the verdict
+each mission's comment states, over the five SfM seeds the check runs."""
 
 from __future__ import annotations
 
+import json
+import re
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -14,6 +19,10 @@ from vcpp.pipeline import make_stage, run
 from vcpp.plugins import load_plugins
 
 MISSIONS = Path(__file__).resolve().parents[3] / "missions"
+VERDICTS = {"50_box_reconstruction_check.toml": "PASSED in 5/5",
+            "51_box_minimal_plan_check.toml": "FAILED (passed in 0/5)",
+            "52_box_connected_plan_check.toml": "FAILED (passed in 0/5)"}
+GLOG_LINE = re.compile(r"^[IWEF]\d{8} |Failed to create any sparse model|sparse model", re.M)
 
 
 @pytest.fixture(scope="module")
@@ -37,4 +46,48 @@ def test_mission_plans_and_exports_the_planned_cameras_for_colmap(plugins, tmp_p
     assert np.allclose(centres["vp0000.jpg"], plan.viewpoints.positions_m[0])
     checker = make_stage(plugins.checkers, m.checks[0])
     assert checker.name == "recon"
-    assert checker.options.max_image_side_px == 800 and checker.options.min_recall == 0.3
+    o = checker.options
+    assert o.max_image_side_px == (1024 if mission.startswith("50") else 800)
+    assert o.min_recall == 0.5 and o.repeats == 5 and o.rematch
+
+
+@pytest.fixture(scope="module", params=sorted(VERDICTS))
+def planned(request, tmp_path_factory):
+    """`vcpp plan MISSION -o OUT` as a user runs it: console, exit code, the check's report."""
+    out = tmp_path_factory.mktemp(request.param[:2])
+    done = subprocess.run([sys.executable, "-m", "vcpp.cli", "plan", str(MISSIONS / request.param),
+                           "-o", str(out), "--quiet"], capture_output=True, text=True, timeout=1200)
+    report = json.loads((out / "checks" / "recon" / "report.json").read_text())
+    return request.param, done, report
+
+
+@pytest.mark.slow
+def test_the_recon_verdict_is_the_one_the_mission_states_in_all_five_seeds(planned):
+    mission, done, report = planned
+    runs = report["metrics"]["runs"]
+    assert len(runs) == 5 and len({r["seed"] for r in runs}) == 5
+    verdict = VERDICTS[mission]
+    assert f"recon: {verdict}" in done.stdout, done.stdout
+    assert verdict in (MISSIONS / mission).read_text()  # the comment says what the check says
+    assert done.returncode == (0 if verdict.startswith("PASSED") else 1)
+    assert report["passed"] == verdict.startswith("PASSED")
+
+
+@pytest.mark.slow
+def test_what_each_mission_shows(planned):
+    mission, _, report = planned
+    runs = report["metrics"]["runs"]
+    if mission.startswith("50"):  # one model of all 16, every camera placed
+        assert all(r["registered"] == r["placed"] == 16 and r["models"] == 1 for r in runs)
+        assert all(r["recall"] > 0.7 for r in runs)
+    elif mission.startswith("51"):  # nothing reconstructs
+        assert all(r["registered"] == 0 for r in runs)
+    else:  # connected: everything registers and is placed; too few tracks for the recall
+        assert all(r["registered"] == r["placed"] == 18 and r["models"] == 1 for r in runs)
+        assert all(0.35 < r["recall"] < 0.5 for r in runs)
+
+
+@pytest.mark.slow
+def test_colmaps_own_log_stays_off_the_console(planned):
+    _, done, _ = planned
+    assert not GLOG_LINE.search(done.stdout + done.stderr), done.stdout + done.stderr

@@ -4,6 +4,7 @@ or the checks of missions (planned, then checked as `vcpp plan` does).
 Usage: python tools/bench_recon.py [--views 40] [--width 800] [--height 600] [--repeat 1]
            [--seeds 5] [--json tools/results/recon/box.json]
        python tools/bench_recon.py --missions missions/50_*.toml ... [--json FILE]
+       python tools/bench_recon.py --refit MODEL_DIR --plan PLAN_DIR
 Prints per-stage wall times (median over repeats), the process CPU time, and the scores; with
 --seeds N every check runs N SfM seeds (repeats = N, rematch) and each seed's scores are kept."""
 
@@ -94,6 +95,40 @@ def run_mission(path: Path) -> dict:
     return {"mission": path.name, **record(report, wall, (cpu1.user - cpu0.user) + (cpu1.system - cpu0.system))}
 
 
+def refit(model_dir: Path, plan_dir: Path) -> dict:
+    """One model scored by the check's fit, and by the fit it replaced (pycolmap's LO-RANSAC
+    with the placement tolerance as its inlier radius, seeds 0-4): placed cameras, errors."""
+    import pycolmap
+
+    from vcpp_recon.colmap_model import read_models
+    from vcpp_recon.evaluate import ScoreSettings, evaluate
+    from vcpp_recon.names import ViewpointNames
+    from vcpp_recon.plan_input import load_plan
+
+    plan, (model, *_) = load_plan(plan_dir), read_models(model_dir)
+    m = evaluate(plan, [model], ScoreSettings()).metrics
+    tol = m["tolerances"]["position_m"]
+    names = ViewpointNames(plan.ids)
+    pairs = [(k, names.match(n)) for k, n in enumerate(model.names) if names.match(n) is not None]
+    src = model.centres_m[[k for k, _ in pairs]]
+    dst = plan.viewpoints.positions_m[[v for _, v in pairs]]
+    old = []
+    for seed in range(5):
+        options = pycolmap.RANSACOptions()
+        options.max_error, options.random_seed = tol, seed
+        sim = pycolmap.estimate_sim3d_robust(src, dst, options)["tgt_from_src"]
+        errors = np.linalg.norm(np.array([sim * c for c in src]) - dst, axis=1)
+        old.append({"seed": seed, "placed_by_position": int(np.sum(errors <= tol)),
+                    "median_error_m": float(np.median(errors)), "max_error_m": float(errors.max())})
+    errors = [v["position_error_m"] for v in m["viewpoints"] if v["position_error_m"] is not None]
+    return {"model": str(model_dir), "tolerance_m": tol, "registered": m["registered"],
+            "check_fit": {"placed": m["placed"], "median_error_m": float(np.median(errors)),
+                          "max_error_m": float(max(errors)), "misplaced": m["misplaced"],
+                          "inlier_threshold_m": m["alignment"]["inlier_threshold_m"],
+                          "inliers": m["alignment"]["inliers"]},
+            "tolerance_radius_fit": old}
+
+
 def record(report, wall: float, cpu: float) -> dict:
     m = report.metrics
     score_s = wall - sum(m["timings_s"].values())
@@ -120,7 +155,14 @@ def main() -> None:
     parser.add_argument("--register-min-inliers", type=int, default=30)
     parser.add_argument("--missions", type=Path, nargs="*", default=None)
     parser.add_argument("--json", type=Path, default=None, help="write the raw records here")
+    parser.add_argument("--refit", type=Path, default=None, help="a COLMAP model to score both ways")
+    parser.add_argument("--plan", type=Path, default=None, help="the plan folder --refit scores against")
     args = parser.parse_args()
+    if args.refit:
+        result = refit(args.refit, args.plan)
+        print(json.dumps(result, indent=1))
+        write_records(args.json, [result])
+        return
     if args.missions:
         records = [run_mission(m) for m in args.missions]
         for r in records:

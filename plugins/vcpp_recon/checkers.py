@@ -12,7 +12,7 @@ import numpy as np
 
 from vcpp.errors import InputFileError
 from vcpp.stages import CheckReport, StageBase, StageContext
-from vcpp_recon.colmap_model import SparseModel, read_models
+from vcpp_recon.colmap_model import read_models
 from vcpp_recon.colmap_text import write_model_text
 from vcpp_recon.completeness_map import write_completeness_ply
 from vcpp_recon.evaluate import evaluate
@@ -22,7 +22,10 @@ from vcpp_recon.plan_input import PlanInput, load_plan
 from vcpp_recon.positions import match_by_positions, read_positions
 from vcpp_recon.predict import predict
 from vcpp_recon.report import run_summary, summary_lines, verdict, write_json
-from vcpp_recon.sfm import run_sfm
+from vcpp_recon import colmap_cli, sfm
+
+ENGINES = {"pycolmap": sfm.run_sfm, "colmap-cli": colmap_cli.run_sfm}
+"""The `engine` option: who runs SfM on the rendered images (both scored the same way)."""
 
 
 class ReconChecker(StageBase):
@@ -39,7 +42,7 @@ class ReconChecker(StageBase):
         plan = load_plan(plan_dir if plan_dir is not None else subject)
         seed = int(ctx.rng.integers(0, 2**31 - o.repeats))
         seeds = tuple(seed + k for k in range(o.repeats))
-        engine = engines()[o.engine]
+        engine = ENGINES[o.engine]
         out_dir.mkdir(parents=True, exist_ok=True)
         with tempfile.TemporaryDirectory(prefix="vcpp_recon_", dir=out_dir) as tmp:
             work = Path(tmp)
@@ -63,13 +66,6 @@ class ReconChecker(StageBase):
                 + ", ".join(f"{k} {v:.1f} s" for k, v in result.timings_s.items()))
         return _finish(self.name, o, result.plan, evaluations, metrics, [done], out_dir, files,
                        seeds=[r.seed for r in result.runs])
-
-
-def engines() -> dict:
-    """engine option -> run_sfm-like function (the COLMAP program's wrapper imported on use)."""
-    from vcpp_recon import colmap_cli
-
-    return {"pycolmap": run_sfm, "colmap-cli": colmap_cli.run_sfm}
 
 
 class ColmapChecker(StageBase):

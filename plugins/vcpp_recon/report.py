@@ -80,7 +80,8 @@ def summary_lines(name: str, metrics: dict[str, Any], reasons: list[str],
         lines.append(f"{name}: " + ("PASSED" if not reasons else "FAILED: " + "; ".join(reasons)))
         return lines
     ok = sum(r["passed"] for r in runs)
-    lines.append(spread_line(name, runs))
+    if len(runs) > 1:
+        lines.append(spread_line(name, runs))
     by_reasons: dict[str, list[str]] = {}
     for r in runs:
         if not r["passed"]:

@@ -43,3 +43,15 @@ def test_check_colmap_on_a_folder_without_a_model_is_one_line_and_exit_2(ring_pl
     assert "not a COLMAP model (missing images.txt|.bin, points3D.txt|.bin" in done.stderr
     assert len(done.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "out" / "colmap_report.json").exists()
+
+
+def test_check_colmap_writes_its_report_beside_the_plan_never_into_the_model(ring_plan, tmp_path, synthetic_model):
+    plan = load_plan(ring_plan)
+    rec = synthetic_model(plan, np.arange(36), Similarity(scale=1.0, rotation=np.eye(3), translation_m=np.zeros(3)))
+    (tmp_path / "model").mkdir()
+    rec.write_binary(tmp_path / "model")
+    before = sorted(p.name for p in (tmp_path / "model").iterdir())
+    done = vcpp("check", "colmap", tmp_path / "model", "--plan", ring_plan)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert sorted(p.name for p in (tmp_path / "model").iterdir()) == before
+    assert (ring_plan / "checks" / "colmap" / "report.json").is_file()

@@ -51,19 +51,14 @@ def test_mission_plans_and_exports_the_planned_cameras_for_colmap(plugins, tmp_p
     assert o.min_recall == 0.5 and o.repeats == 5 and o.rematch
 
 
-@pytest.fixture(scope="module", params=sorted(VERDICTS))
-def planned(request, tmp_path_factory):
-    """`vcpp plan MISSION -o OUT` as a user runs it: console, exit code, the check's report."""
-    out = tmp_path_factory.mktemp(request.param[:2])
-    done = subprocess.run([sys.executable, "-m", "vcpp.cli", "plan", str(MISSIONS / request.param),
-                           "-o", str(out), "--quiet"], capture_output=True, text=True, timeout=1200)
-    report = json.loads((out / "checks" / "recon" / "report.json").read_text())
-    return request.param, done, report
-
-
 @pytest.mark.slow
-def test_the_recon_verdict_is_the_one_the_mission_states_in_all_five_seeds(planned):
-    mission, done, report = planned
+@pytest.mark.parametrize("mission", sorted(VERDICTS))
+def test_the_recon_verdict_is_the_one_the_mission_states_in_all_five_seeds(mission, tmp_path):
+    """`vcpp plan MISSION -o OUT` as a user runs it (one test per mission: each runs five SfM
+    seeds, so nothing here may run twice): the verdict, the spread, a clean console."""
+    done = subprocess.run([sys.executable, "-m", "vcpp.cli", "plan", str(MISSIONS / mission),
+                           "-o", str(tmp_path), "--quiet"], capture_output=True, text=True, timeout=1800)
+    report = json.loads((tmp_path / "checks" / "recon" / "report.json").read_text())
     runs = report["metrics"]["runs"]
     assert len(runs) == 5 and len({r["seed"] for r in runs}) == 5
     verdict = VERDICTS[mission]
@@ -71,12 +66,6 @@ def test_the_recon_verdict_is_the_one_the_mission_states_in_all_five_seeds(plann
     assert verdict in (MISSIONS / mission).read_text()  # the comment says what the check says
     assert done.returncode == (0 if verdict.startswith("PASSED") else 1)
     assert report["passed"] == verdict.startswith("PASSED")
-
-
-@pytest.mark.slow
-def test_what_each_mission_shows(planned):
-    mission, _, report = planned
-    runs = report["metrics"]["runs"]
     if mission.startswith("50"):  # one model of all 16, every camera placed
         assert all(r["registered"] == r["placed"] == 16 and r["models"] == 1 for r in runs)
         assert all(r["recall"] > 0.7 for r in runs)
@@ -85,9 +74,4 @@ def test_what_each_mission_shows(planned):
     else:  # connected: everything registers and is placed; too few tracks for the recall
         assert all(r["registered"] == r["placed"] == 18 and r["models"] == 1 for r in runs)
         assert all(0.35 < r["recall"] < 0.5 for r in runs)
-
-
-@pytest.mark.slow
-def test_colmaps_own_log_stays_off_the_console(planned):
-    _, done, _ = planned
-    assert not GLOG_LINE.search(done.stdout + done.stderr), done.stdout + done.stderr
+    assert not GLOG_LINE.search(done.stdout + done.stderr), done.stdout + done.stderr  # COLMAP's log

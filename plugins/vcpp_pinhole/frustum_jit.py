@@ -11,6 +11,7 @@ compile in about a second and release the GIL, so the caller runs them on its ow
 from __future__ import annotations
 
 import math
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numba
@@ -25,7 +26,8 @@ from vcpp_pinhole.block_tree import BLOCK, FAN, BlockTree
 numba.config.THREADING_LAYER_PRIORITY = ["omp", "workqueue", "tbb"]
 ALL_PAIRS = 2**62  # a pair budget that never stops a scan
 ENTRIES = 4_000_000  # at most this many blocks seen (+ one camera's worth) per scan, 6 B each
-CAMERAS_PER_SCAN = 65536  # a scan's per-camera arrays stay small however many cameras remain
+CAMERAS_PER_SCAN = 65536
+MIN_CAMERAS_PER_THREAD = 64  # fewer are scanned on one thread  # a scan's per-camera arrays stay small however many cameras remain
 
 
 @numba.njit(cache=True, inline="always")
@@ -192,6 +194,21 @@ class Scan:
     def total(self) -> int:
         return int(self.offsets[-1])
 
+    @staticmethod
+    def concat(parts: list["Scan"]) -> "Scan":
+        """The scans of consecutive runs of cameras as one."""
+        if len(parts) == 1:
+            return parts[0]
+        ends = [int(p.entry_offsets[-1]) for p in parts]
+        entry_shift = np.cumsum([0] + ends[:-1])
+        pair_shift = np.cumsum([0] + [p.total for p in parts[:-1]])
+        return Scan(centres=np.concatenate([p.centres for p in parts]),
+                    entry_block=np.concatenate([p.entry_block[:e] for p, e in zip(parts, ends)]),
+                    entry_mask=np.concatenate([p.entry_mask[:e] for p, e in zip(parts, ends)]),
+                    entry_offsets=np.concatenate([[0]] + [p.entry_offsets[1:] + k for p, k in zip(parts, entry_shift)]),
+                    offsets=np.concatenate([[0]] + [p.offsets[1:] + k for p, k in zip(parts, pair_shift)]),
+                    tested=sum(p.tested for p in parts))
+
     def batches(self, rays: int):
         """Camera ranges (first, last) with about ``rays`` pairs each (a camera is never split)."""
         first, n = 0, len(self.centres)
@@ -215,15 +232,38 @@ class PointBlocks:
         self.level_count = np.array([len(level) for level in self.levels], np.int64)
         self.level_first = np.concatenate([[0], np.cumsum(self.level_count)[:-1]]).astype(np.int64)
         self._tree_key, self._tree_t = None, None
+        self._pairs_per_camera = 0.0  # seen by the last scan: sizes the next one's runs
         self._lifted_key, self._lifted = None, self.points
 
-    def scan(self, camera: Camera, centres_m: np.ndarray, rotations: np.ndarray, max_pairs: int = ALL_PAIRS) -> Scan:
+    def scan(self, camera: Camera, centres_m: np.ndarray, rotations: np.ndarray, max_pairs: int = ALL_PAIRS,
+             threads: int = 1) -> Scan:
         """Which points pass the image, depth and incidence tests from each of the first cameras,
         as many as keep the pairs within ``max_pairs`` (at least one, at most CAMERAS_PER_SCAN):
-        ``len(scan.centres)``."""
+        ``len(scan.centres)``. With ``threads`` > 1 the cameras are cut into that many runs
+        scanned at once, each within its share of the budget; the runs up to the first one
+        that stopped early are kept (so the result is still the first cameras)."""
+        n = min(len(centres_m), CAMERAS_PER_SCAN)
+        if max_pairs < ALL_PAIRS and self._pairs_per_camera:  # runs sized to fill ~90 % of the budget
+            n = min(n, max(threads, int(0.9 * max_pairs / self._pairs_per_camera)))
+        runs = max(1, min(threads, n // MIN_CAMERAS_PER_THREAD))
+        edges = np.linspace(0, n, runs + 1).astype(int)
+        args = [(camera, centres_m[a:b], rotations[a:b], max(1, max_pairs // runs)) for a, b in zip(edges, edges[1:])]
+        if runs == 1:
+            parts = [self._scan_run(*args[0])]
+        else:
+            with ThreadPoolExecutor(runs) as pool:
+                parts = list(pool.map(lambda a: self._scan_run(*a), args))
+        kept = next((k + 1 for k, (part, a) in enumerate(zip(parts, args)) if len(part.centres) < len(a[1])),
+                    len(parts))
+        scan = Scan.concat(parts[:kept])
+        self._pairs_per_camera = max(scan.total / max(1, len(scan.centres)), 1e-6)
+        return scan
+
+    def _scan_run(self, camera: Camera, centres_m: np.ndarray, rotations: np.ndarray, max_pairs: int) -> Scan:
+        """``scan`` of one run of cameras on the calling thread (the kernel releases the GIL)."""
         cam, planes = _camera_arrays(camera)
-        centres = np.ascontiguousarray(centres_m[:CAMERAS_PER_SCAN], float)
-        rotations = np.ascontiguousarray(rotations[:CAMERAS_PER_SCAN], float)
+        centres = np.ascontiguousarray(centres_m, float)
+        rotations = np.ascontiguousarray(rotations, float)
         # blocks seen: at most one per pair; a scan that fills them ends early (the caller goes on).
         # Pages of np.empty that the kernel never writes are never mapped.
         capacity = len(self.blocks) + min(max_pairs, len(centres) * len(self.blocks), ENTRIES)

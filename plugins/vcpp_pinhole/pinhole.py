@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import ClassVar, Literal
 
+import numba
 import numpy as np
 import scipy.sparse as sp
 
@@ -106,7 +107,7 @@ class PinholeVisibility(StageBase):
         ``chunk_pairs`` (the tree walk's memory grows with the pairs found, not those tested),
         then their occlusion rays in cache-sized batches on worker threads, each through its own
         reused buffer: (offsets per viewpoint, test point of each pair, Embree's answer per pair)."""
-        scan = blocks.scan(camera, centres, rotations, self.options.chunk_pairs)
+        scan = blocks.scan(camera, centres, rotations, self.options.chunk_pairs, numba.get_num_threads())
         size = max(RAY_BATCH, int(np.diff(scan.offsets).max(initial=0)))
         workers = worker_count(scan, RAY_BATCH)
         self._rays = [b for b in self._rays if len(b) >= size][:workers]

@@ -13,7 +13,7 @@ from vcpp.model.viewpoints import Viewpoints
 from vcpp.testing import context, instantiate
 from vcpp_pinhole.csr_jit import clear_csr
 from vcpp_pinhole.frustum import frustum_pairs
-from vcpp_pinhole.frustum_jit import PointBlocks, RayBuffer
+from vcpp_pinhole.frustum_jit import ALL_PAIRS, PointBlocks, RayBuffer
 from vcpp_pinhole.pinhole import PinholeVisibility
 
 
@@ -191,3 +191,20 @@ def test_the_tree_walk_visits_the_blocks_near_the_camera_not_all():
                            patches.normals, np.arange(len(patches)))
     got = {(i, int(p)) for i in range(len(near_first)) for p in found[offsets[i]:offsets[i + 1]]}
     assert got == set(zip(vi.tolist(), pj.tolist()))
+
+
+def test_a_scan_on_two_threads_is_a_prefix_of_the_one_thread_scan():
+    scene, patches, vps = _row_of_boxes(4)
+    blocks = PointBlocks(patches.centers_m, patches.normals)
+    one = blocks.scan(CAMERA_01, vps.positions_m, vps.rotations)
+    for budget in (ALL_PAIRS, 3000, 500):  # a fresh instance: no estimate from an earlier scan
+        fresh = PointBlocks(patches.centers_m, patches.normals)
+        two = fresh.scan(CAMERA_01, vps.positions_m, vps.rotations, budget, threads=2)
+        done = len(two.centres)
+        assert done >= 1 and (budget == ALL_PAIRS) == (done == len(vps))
+        assert done == 1 or two.total <= budget
+        assert np.array_equal(two.offsets, one.offsets[:done + 1])
+        entries = one.entry_offsets[done]
+        assert np.array_equal(two.entry_offsets, one.entry_offsets[:done + 1])
+        assert np.array_equal(two.entry_block[:entries], one.entry_block[:entries])
+        assert np.array_equal(two.entry_mask[:entries], one.entry_mask[:entries])

@@ -52,7 +52,7 @@ print(json.dumps({"exit": code, "plan_s": time.perf_counter() - t0, "compiles": 
 
 def code_env(baseline: Path | None, cache: Path) -> dict:
     """The environment of a child: an empty kernel cache, and the baseline's code first if any."""
-    env = dict(os.environ, NUMBA_CACHE_DIR=str(cache))
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(cache), VCPP_PROGRESS="1")  # notes on a pipe too
     if baseline is not None:
         env["PYTHONPATH"] = f"{baseline}:{env.get('PYTHONPATH', '')}"
     return env
@@ -99,6 +99,7 @@ def fresh_venv(mission: Path) -> dict:
         env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR", "VIRTUAL_ENV", "PYTHONPATH")}
         env["PATH"] = f"{venv / 'bin'}:{env.get('PATH', '')}"
         env["XDG_CACHE_HOME"] = str(Path(tmp) / "cache")  # numba's fallback when the package is read-only
+        env["VCPP_PROGRESS"] = "1"
         return {"install_s": install_s, **wall(str(venv / "bin" / "vcpp"), mission, env)}
 
 

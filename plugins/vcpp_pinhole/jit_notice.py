@@ -1,11 +1,12 @@
-"""One line on stderr while numba compiles this plugin's kernels (the first run after install)."""
+"""One progress note while numba compiles this plugin's kernels (the first run after install)."""
 
 from __future__ import annotations
 
-import sys
 from contextlib import contextmanager
 
 from numba.core import event
+
+from vcpp.progress import Progress
 
 
 class _Notice(event.Listener):
@@ -14,13 +15,16 @@ class _Notice(event.Listener):
 
     shown = False
 
+    def __init__(self, progress: Progress):
+        self.progress = progress
+
     def on_start(self, ev: event.Event) -> None:
         func = ev.data["dispatcher"].py_func
         if _Notice.shown or not func.__module__.startswith("vcpp_pinhole"):
             return
         _Notice.shown = True
-        print(f"vcpp: compiling the visibility kernels, once: a few seconds ({_where(ev.data['dispatcher'])})",
-              file=sys.stderr, flush=True)
+        self.progress.note(f"visibility: compiling kernels, once per install: a few seconds "
+                           f"({_where(ev.data['dispatcher'])})")
 
     def on_end(self, ev: event.Event) -> None:
         pass
@@ -33,7 +37,8 @@ def _where(dispatcher) -> str:
 
 
 @contextmanager
-def compile_notice():
-    """Within the block, the first compile of one of this plugin's kernels prints the notice."""
-    with event.install_listener("numba:compile", _Notice()):
+def compile_notice(progress: Progress):
+    """Within the block, the first compile of one of this plugin's kernels notes it on
+    ``progress`` (a line on stderr between the bars; nothing with --quiet)."""
+    with event.install_listener("numba:compile", _Notice(progress)):
         yield

@@ -64,7 +64,7 @@ class PinholeVisibility(StageBase):
         points, owner, blocks, occluders = self._prepared(scene, patches)
         need = 1 if self.options.test == "centre" else 3
         parts, start = [], 0
-        with ctx.progress.bar(len(viewpoints), "visibility") as bar, compile_notice():
+        with ctx.progress.bar(len(viewpoints), "visibility") as bar, compile_notice(ctx.progress):
             while start < len(viewpoints):  # chunks of at most chunk_pairs pairs (or one viewpoint)
                 centres, rotations = viewpoints.positions_m[start:], viewpoints.rotations[start:]
                 if blocks is not None:

@@ -179,6 +179,25 @@ def row(sizes: list[int], repeats: int, baseline: Path | None, out: Path | None)
                                        "records": records}, indent=1))
 
 
+def row_table(path: Path) -> str:
+    """The markdown table of BENCHMARKS.md from a ``--row ... --json`` record."""
+    records = json.loads(path.read_text())["records"]
+    now = {r["buildings"]: r for r in records if r["code"] == "current"}
+    before = {r["buildings"]: r for r in records if r["code"] == "baseline"}
+    lines = ["| buildings | patches | candidates | visible pairs | stage wall per visible pair, ns: now / before "
+             "| stage CPU per pair, ns: now / before | scan alone, s: now (1 thread) / before (2) "
+             "| tree nodes tested per camera | peak RSS, MB: now / before | same matrix |", "|---" * 10 + "|"]
+    for n, c in sorted(now.items()):
+        o = before.get(n, c)
+        lines.append(f"| {n} | {c['patches']:,} | {c['candidates']:,} | {c['nnz']:,} | "
+                     f"{c['stage_wall_s'] / c['nnz'] * 1e9:.0f} / {o['stage_wall_s'] / o['nnz'] * 1e9:.0f} | "
+                     f"{c['stage_cpu_s'] / c['nnz'] * 1e9:.0f} / {o['stage_cpu_s'] / o['nnz'] * 1e9:.0f} | "
+                     f"{c['scan_wall_s']:.3f} / {o['scan_wall_s']:.3f} | {c['nodes_tested_per_camera']:.0f} | "
+                     f"{c['peak_rss_mb']:.0f} / {o['peak_rss_mb']:.0f} | "
+                     f"{'yes' if c['matrix_sha'] == o['matrix_sha'] else 'NO'} |")
+    return "\n".join(lines)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--repeats", type=int, default=5)
@@ -186,7 +205,11 @@ def main() -> None:
     parser.add_argument("--row-one", type=int, help=argparse.SUPPRESS)
     parser.add_argument("--baseline", type=Path, help="a directory holding an older vcpp_pinhole")
     parser.add_argument("--json", type=Path, help="write the row benchmark's records here")
+    parser.add_argument("--summarise", type=Path, help="print the table of a row benchmark's record")
     args = parser.parse_args()
+    if args.summarise:
+        print(row_table(args.summarise))
+        return
     if args.row_one:
         print(json.dumps(row_one(args.row_one, args.repeats)))
         return

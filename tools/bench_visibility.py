@@ -226,7 +226,8 @@ def main() -> None:
     occ, rays = same_rays(model, scene, patches, camera, cands)
     n_rays = len(rays[0])
     print(f"patches {len(patches)}, candidates {len(cands)}, pairs {len(patches) * len(cands):,}, "
-          f"rays {n_rays:,}, visible pairs {vis.nnz:,}; first call {first:.2f} s")
+          f"rays {n_rays:,}, visible pairs {vis.nnz:,}; first call {first:.2f} s; matrix sha256 "
+          f"{hashlib.sha256(vis.indptr.tobytes() + vis.indices.tobytes()).hexdigest()[:16]}")
     cls = plugins.visibility_models.get("pinhole")
     for threads in sorted({1, numba.config.NUMBA_NUM_THREADS}):
         numba.set_num_threads(threads)

@@ -41,15 +41,35 @@ def mission(target_patches: int):
 
 
 def subproblem_phase(m, subs, workers: int) -> dict:
-    from vcpp_district.engine import run_subproblems
+    """The sub-problem phase on a warm LocalCluster of ``workers`` processes: every worker has
+    imported vcpp and compiled the visibility kernels (one small sub-problem each) before the
+    clock starts, so the figure is the phase itself, not process start-up."""
+    from distributed import Client, LocalCluster
 
-    t0 = time.perf_counter()
-    results, how = run_subproblems(m, subs, None, workers)
-    wall = time.perf_counter() - t0
+    from vcpp_district.engine import run_subproblems
+    from vcpp_district.subproblem import solve_subproblem
+
+    smallest = min(subs, key=lambda s: s.scene.targets[0].area)
+    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                      host="127.0.0.1") as cluster, Client(cluster) as client:
+        for addr in client.scheduler_info()["workers"]:
+            client.submit(solve_subproblem, m, smallest, workers=[addr], pure=False).result()
+        t0 = time.perf_counter()
+        results, how = run_subproblems(m, subs, cluster.scheduler_address)
+        wall = time.perf_counter() - t0
     chosen = np.concatenate([r.chosen.positions_m for r in results])
     return {"workers": workers, "wall_s": wall, "engine": how["engine"],
             "cpu_s_per_subproblem": [r.cpu_s for r in results],
             "chosen_hash": hashlib.sha256(np.round(chosen, 9).tobytes()).hexdigest()[:16]}
+
+
+def balance_bound(cpu_s: list[float], workers: int) -> float:
+    """Best parallel efficiency the task sizes allow: total CPU / (workers x the makespan of the
+    longest-task-first schedule of the measured per-sub-problem CPU times)."""
+    loads = [0.0] * workers
+    for c in sorted(cpu_s, reverse=True):
+        loads[loads.index(min(loads))] += c
+    return sum(cpu_s) / (workers * max(loads))
 
 
 def main() -> None:
@@ -99,12 +119,16 @@ def main() -> None:
         "subproblem_stage_s": d["subproblem_stage_s"], "subproblem_cpu_s": d["subproblem_cpu_s"],
         "pooled_viewpoints": d["pooled_viewpoints"], "merged_viewpoints": d["merged_viewpoints"],
         "coverage_met": bool(plan.coverage.met), "covered_ratio": plan.coverage.covered_ratio,
+        "pooled_covered_ratio": float((np.asarray(plan.visibility.sum(axis=0)).ravel() >= 1).mean()),
+        "subproblems_met": sum(t["met"] for t in d["targets"]), "targets": d["targets"],
         "route_total_s": plan.route.total_s,
         "phase_1_worker_s": [p["wall_s"] for p in phases[1]], "phase_2_workers_s": [p["wall_s"] for p in phases[2]],
         "parallel_efficiency": t1 / (2 * t2), "same_results_1_and_2_workers": same,
+        "balance_bound_2_workers": balance_bound(cpu[:len(subs)], 2),
         "per_building_cpu_s": per_building_cpu_s, "projection": projection,
     }
-    print(json.dumps({k: v for k, v in record.items() if k not in ("phase_1_worker_s", "phase_2_workers_s")}, indent=1, default=float))
+    print(json.dumps({k: v for k, v in record.items() if k not in ("phase_1_worker_s", "phase_2_workers_s", "targets")},
+                     indent=1, default=float))
     if args.json:
         args.json.write_text(json.dumps(record, indent=1, default=float) + "\n")
 

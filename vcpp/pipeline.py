@@ -80,19 +80,8 @@ def run(mission: Mission, plugins: Plugins | None = None, progress: Progress | N
     timer = Timer()
     with timer("target"):
         scene = build_scene(mission, stages, ctx)
-    with timer("patches"):
-        patches = stages["patches"].patch(scene, ctx)
-    if len(patches) == 0:
-        raise StageError("the target has no patches to cover (all faces excluded?)")
-    platform, solver = stages["platform"], stages["solver"]
-    prepare = getattr(platform, "prepare", None)
-    if prepare is not None:
-        with timer("platform"):
-            prepare(scene, ctx)
-    problem = SamplingProblem(scene=scene, patches=patches, camera=mission.camera,
-                              requirement=mission.requirement,
-                              admissible=lambda pts: platform.admissible(scene, pts))
-    candidates, visibility, selection, travel = sample_and_solve(stages, problem, ctx, timer)
+    patches, candidates, visibility, selection, travel = view_plan(mission, stages, scene, ctx, timer)
+    platform = stages["platform"]
     with timer("platform"):
         if travel is None:
             travel = platform.travel_model(scene, candidates, ctx)
@@ -105,6 +94,24 @@ def run(mission: Mission, plugins: Plugins | None = None, progress: Progress | N
         stages={k: s.describe() for k, s in stages.items()}, timings_s=dict(timer.seconds),
         info={"vcpp_version": __version__, "n_candidates": len(candidates)},
     )
+
+
+def view_plan(mission: Mission, stages: dict[str, Any], scene, ctx: StageContext, timer: Timer):
+    """Patches, candidates, visibility, selection (and the travel model a sequencing solver
+    used) for ``scene``: everything of a run between the target and the route."""
+    with timer("patches"):
+        patches = stages["patches"].patch(scene, ctx)
+    if len(patches) == 0:
+        raise StageError("the target has no patches to cover (all faces excluded?)")
+    platform = stages["platform"]
+    prepare = getattr(platform, "prepare", None)
+    if prepare is not None:
+        with timer("platform"):
+            prepare(scene, ctx)
+    problem = SamplingProblem(scene=scene, patches=patches, camera=mission.camera,
+                              requirement=mission.requirement,
+                              admissible=lambda pts: platform.admissible(scene, pts))
+    return (patches, *sample_and_solve(stages, problem, ctx, timer))
 
 
 REFINE_BELOW = 2

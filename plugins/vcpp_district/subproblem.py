@@ -11,9 +11,9 @@ import numpy as np
 from vcpp.model.mission import Mission
 from vcpp.model.patches import Patches
 from vcpp.model.viewpoints import Viewpoints
-from vcpp.pipeline import Timer, build_stages, sample_and_solve
+from vcpp.pipeline import Timer, build_stages, view_plan
 from vcpp.plugins import load_plugins
-from vcpp.stages import SamplingProblem, StageContext
+from vcpp.stages import StageContext
 
 from vcpp_district.decompose import SubProblem
 
@@ -44,17 +44,7 @@ def solve_subproblem(mission: Mission, sub: SubProblem) -> SubResult:
     stages = build_stages(mission, plugins)
     ctx = StageContext(mission_dir=mission.directory, rng=np.random.default_rng(sub_seed(mission.seed, sub.index)))
     timer = Timer()
-    scene = sub.scene
-    with timer("patches"):
-        patches = stages["patches"].patch(scene, ctx)
-    platform = stages["platform"]
-    prepare = getattr(platform, "prepare", None)
-    if prepare is not None:
-        with timer("platform"):
-            prepare(scene, ctx)
-    problem = SamplingProblem(scene=scene, patches=patches, camera=mission.camera, requirement=mission.requirement,
-                              admissible=lambda pts: platform.admissible(scene, pts))
-    candidates, visibility, selection, _ = sample_and_solve(stages, problem, ctx, timer)
+    patches, candidates, visibility, selection, _ = view_plan(mission, stages, sub.scene, ctx, timer)
     chosen = np.asarray(selection.chosen, int)
     counts = np.asarray(visibility[chosen].sum(axis=0)).ravel()
     met = int((counts >= mission.requirement.multiplicity).sum()) >= mission.requirement.patches_needed(len(patches))

@@ -43,37 +43,49 @@ def _read(path: str, store: Store) -> None:
     # nodes only feed the location cache: the entity filter drops them before Python sees them
     ways = (osmium.FileProcessor(path, osmium.osm.NODE | osmium.osm.WAY).with_locations()
             .with_filter(EntityFilter(osmium.osm.WAY)))
-    kept, wkbs = [], []
     for w in progress.current().iterate(ways, f"osm: reading ways of {Path(path).name}", unit=" ways"):
         tags = w.tags
         if w.id in wanted or any(k in tags for k in BUILDING_KEYS):
             # node ids only where they matter: joining member rings, or telling an unclosed way;
             # a closed building way is keyed by its coordinates (Way.refs == ()), same verdicts
             ids = w.id in wanted or not w.ends_have_same_id()
-            kept.append((w.id, tuple(n.ref for n in w.nodes) if ids else (), dict(tags), w.version))
-            wkbs.append(_wkb(w))
-    for (ident, refs, tags, version), coords in zip(kept, _coords(wkbs)):
-        store.add_way(ident, Way(refs, tags, coords), version)
+            refs = tuple(n.ref for n in w.nodes) if ids else ()
+            store.add_way(w.id, PbfWay(refs, dict(tags), _line(w)), w.version)
+
+
+class PbfWay(Way):
+    """A way whose coordinates stay in the array libosmium's WKB gave until someone reads them
+    as (lat, lon) tuples: the zone needs only ``bbox``, so the ways outside it are never converted."""
+
+    def __init__(self, refs: tuple[int, ...], tags: dict[str, str], line):
+        self.refs, self.tags = refs, tags
+        self._line = line  # (n, 2) lon/lat array, or per-node (lat, lon) / None when a node is missing
+        if isinstance(line, np.ndarray):
+            lo, hi = line.min(axis=0), line.max(axis=0)
+            self.bbox = (float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1]))
+        else:
+            known = [p for p in line if p is not None]
+            self.bbox = None if not known else (min(p[1] for p in known), min(p[0] for p in known),
+                                                 max(p[1] for p in known), max(p[0] for p in known))
+
+    @property
+    def coords(self):
+        if isinstance(self._line, np.ndarray):
+            self._line = tuple(map(tuple, self._line[:, ::-1].tolist()))
+        return self._line
 
 
 _WKB = osmium.geom.WKBFactory()
 
 
-def _wkb(w) -> str | tuple:
-    """The way's line as WKB (built in C++), or its per-node (lat, lon) / None when a node is missing."""
+def _line(w) -> np.ndarray | tuple:
+    """(n, 2) lon/lat of every node from the WKB line libosmium builds (little-endian: 1 byte
+    order, 4 type, 4 count, then doubles), or per-node (lat, lon) / None when a node is missing."""
     try:
-        return _WKB.create_linestring(w, osmium.geom.ALL)
+        raw = bytes.fromhex(_WKB.create_linestring(w, osmium.geom.ALL))
     except (osmium.InvalidLocationError, RuntimeError):  # also "need at least two points"
         return tuple((n.lat, n.lon) if n.location.valid() else None for n in w.nodes)
-
-
-def _coords(wkbs: list) -> list[tuple]:
-    """(lat, lon) per node for every way, the WKB ones decoded by shapely in one call."""
-    which = [i for i, g in enumerate(wkbs) if isinstance(g, str)]
-    lines = shapely.from_wkb([wkbs[i] for i in which])
-    xy, index = shapely.get_coordinates(lines, return_index=True)
-    cuts = np.flatnonzero(np.diff(index)) + 1
-    out = list(wkbs)
-    for i, chunk in zip(which, np.split(xy[:, ::-1], cuts) if len(xy) else []):
-        out[i] = tuple(map(tuple, chunk.tolist()))
-    return out
+    order = "<" if raw[0] == 1 else ">"
+    if int.from_bytes(raw[1:5], "little" if order == "<" else "big") != 2:  # not a plain 2D LineString
+        return shapely.get_coordinates(shapely.from_wkb(raw))
+    return np.frombuffer(raw, dtype=f"{order}f8", offset=9).reshape(-1, 2)

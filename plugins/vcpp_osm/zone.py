@@ -77,7 +77,7 @@ def _widen(boxes: np.ndarray, metres: float) -> np.ndarray:
 
 def _building_boxes(data: OsmData):
     """Per building way / multipolygon relation: id, (lon0, lat0, lon1, lat1), is-a-part, name."""
-    way_box = {wid: _points_box(_way_latlon(w, data)) for wid, w in data.ways.items()}
+    way_box = {wid: w.bbox if hasattr(w, "bbox") else _points_box(_way_latlon(w, data)) for wid, w in data.ways.items()}
     ids, boxes, parts, names = [], [], [], []
 
     def add(osm_id, box, tags):

@@ -3,7 +3,6 @@ LocalCluster and on a real `dask scheduler` + two `dask worker` processes on 127
 
 from __future__ import annotations
 
-import json
 import os
 import socket
 import subprocess

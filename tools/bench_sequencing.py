@@ -98,6 +98,79 @@ def summarise(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
+VS_LKH_MISSIONS = ["30_helsinki_building_uav_missions.toml", "31_village_sorties_geofence.toml",
+                   "32_street_detours_rkga_sctsp.toml"]
+SEQUENCING = ["lkh", "cover-lkh-ls", "rkga-sctsp", "rkga-scgtsp", "rkga-tsp", "greedy-scp+ga-tsp",
+              "ga-scp+ga-tsp", "greedy-scp+gtsp", "tsp"]
+VS_LKH_GA = {"population": 100, "generations": 80, "stall_generations": 20}
+"""GA settings for the --vs-lkh runs (a mission's own [solver] table is used for its own solver)."""
+
+
+def lkh_reference_s(travel, nodes) -> float:
+    """Exact travel of LKH-3's tour (elkai's public API, 10 runs, exact legs between every pair
+    of these nodes and home): an independent tour of the same viewpoints."""
+    import elkai
+    from vcpp.stages import HOME
+
+    ids = np.r_[np.asarray(nodes, int), HOME]
+    a, b = np.meshgrid(ids, ids, indexing="ij")
+    exact = np.asarray(travel.travel_s(a.ravel(), b.ravel()), float).reshape(a.shape)
+    np.fill_diagonal(exact, 0.0)
+    if len(nodes) < 3:
+        return float(exact[-1, :-1].sum() + exact[:-1, -1].sum())
+    cycle = elkai.DistanceMatrix(np.rint(exact * 1000).astype(int).tolist()).solve_tsp(runs=10)
+    return float(exact[cycle[:-1], cycle[1:]].sum())
+
+
+def vs_lkh(plugins, solvers, log, missions=VS_LKH_MISSIONS) -> list[dict]:
+    """Every sequencing solver on missions 30-32 (their own seeds and candidates): its final tour's
+    exact travel against LKH-3's on the same nodes and exact legs; and the routed mission."""
+    import tomllib
+    from vcpp.options import parse_options
+    from vcpp.stages import CoverProblem, StageContext
+
+    rows = []
+    for name in missions:
+        path = ROOT / "missions" / name
+        table = tomllib.loads(path.read_text())
+        mission, stages, scene, cands, vis, _ = uav_problem(path, table.get("seed", 0), plugins)
+        own = dict(table["solver"])
+        own_name = own.pop("name")
+        for solver in solvers:
+            cls = plugins.solvers.get(solver)
+            opts = own if solver == own_name else {k: v for k, v in VS_LKH_GA.items() if k in cls.Options.__dataclass_fields__}
+            ctx = StageContext(mission_dir=mission.directory, rng=np.random.default_rng(mission.seed))
+            travel = stages["platform"].travel_model(scene, cands, ctx)
+            problem = CoverProblem(visibility=vis, requirement=mission.requirement, candidates=cands, travel=travel)
+            start, cpu = time.perf_counter(), time.process_time()
+            sel = cls(parse_options(cls.Options, opts, solver)).solve(problem, ctx)
+            solve_s, cpu_s = time.perf_counter() - start, time.process_time() - cpu
+            ref = lkh_reference_s(travel, sel.nodes)
+            route = stages["platform"].route(scene, cands, sel, travel, ctx)
+            row = {"mission": path.stem, "solver": solver, "options": opts, "viewpoints": len(sel.chosen),
+                   "travel_s": sel.info["travel_s"], "lkh_reference_travel_s": ref,
+                   "excess_over_lkh_pct": 100.0 * (sel.info["travel_s"] - ref) / ref if ref > 0 else 0.0,
+                   "own_tour_travel_s": sel.info.get("own_tour_travel_s"), "final_tour": sel.info.get("final_tour"),
+                   "mission_s": route.total_s, "sorties": len(route.extras.get("sorties", ())) if route.extras else 1,
+                   "solve_s": solve_s, "solve_cpu_s": cpu_s, "load_1min": __import__("os").getloadavg()[0]}
+            rows.append(row)
+            log.write(json.dumps(row) + "\n")
+            log.flush()
+            print(json.dumps(row), file=sys.stderr, flush=True)
+    return rows
+
+
+def vs_lkh_table(rows) -> str:
+    lines = ["| mission | solver | viewpoints | solver's own tour s | final tour s | LKH-3 on the same viewpoints s | "
+             "final over LKH % | mission s (route) | solve s / CPU s |", "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        own = r["own_tour_travel_s"]
+        lines.append(f"| {r['mission']} | {r['solver']} | {r['viewpoints']} | {own:.1f} | {r['travel_s']:.1f} | "
+                     f"{r['lkh_reference_travel_s']:.1f} | {r['excess_over_lkh_pct']:+.2f} | {r['mission_s']:.1f} | "
+                     f"{r['solve_s']:.1f} / {r['solve_cpu_s']:.1f} |")
+    return "\n".join(lines)
+
+
 def tour_1000(plugins) -> dict:
     """Time to plan a 1,000-viewpoint tour with LKH-3 on the multirotor's travel model."""
     from vcpp.stages import StageContext
@@ -143,8 +216,20 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--generations", type=int, default=None)
     ap.add_argument("--json", type=Path, default=None, help="write every run here")
     ap.add_argument("--tour-1000", action="store_true", help="only time the 1,000-viewpoint tour")
+    ap.add_argument("--vs-lkh", type=Path, default=None, metavar="JSONL",
+                    help="missions 30-32: every sequencing solver's final tour vs LKH-3 on its viewpoints (runs to JSONL)")
+    ap.add_argument("--vs-lkh-missions", nargs="*", default=VS_LKH_MISSIONS, help="mission files for --vs-lkh")
+    ap.add_argument("--table", type=Path, default=None, metavar="JSONL", help="only print the --vs-lkh table of a JSONL")
     args = ap.parse_args(argv)
+    if args.table:
+        print(vs_lkh_table([json.loads(x) for x in args.table.read_text().splitlines() if x.strip()]))
+        return 0
     plugins = load_plugins()
+    if args.vs_lkh:
+        solvers = args.solvers if args.solvers != SOLVERS else SEQUENCING
+        with args.vs_lkh.open("a") as log:  # appends: one file may collect several missions' runs
+            print(vs_lkh_table(vs_lkh(plugins, solvers, log, args.vs_lkh_missions)))
+        return 0
     if args.tour_1000:
         print(json.dumps(tour_1000(plugins), indent=1))
         return 0

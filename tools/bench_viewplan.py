@@ -458,7 +458,38 @@ def optimum_table(results) -> str:
                                f"{ms([_excess(v['n'], st['b']) if v and _covers(v, g) else None for v, g, st in zip(sel, group, stats)])} / "
                                f"{np.median([v['time_s'] for v in sel if v]):.1f}")
                 lines.append("| " + " | ".join(row) + " |")
-    return "\n".join(lines) + "\n"
+    return "\n".join(lines + optimum_footer(results)) + "\n"
+
+
+def optimum_footer(results, target_pct: float = 3.0) -> list[str]:
+    """Conditions of the runs (load, CPU share) and the cell x sampler rows above ``target_pct``."""
+    rows = [r for r in results if r["table"] != "4.9"]
+    sels = [v for r in rows for v in r["solvers"].values()]
+    loads = [v["load_1min"] for v in sels if "load_1min" in v]
+    out = [""]
+    if loads:
+        out.append(f"Load average (1 min) at the solves: {min(loads):.0f}-{max(loads):.0f}, median {np.median(loads):.0f}.")
+    for s in ("lp-round", "ilp"):
+        runs = [r["solvers"][s] for r in rows if s in r["solvers"] and "cpu_s" in r["solvers"][s]]
+        if runs:
+            out.append(f"`{s}`: median {np.median([v['time_s'] for v in runs]):.1f} s wall, "
+                       f"{np.median([v['cpu_s'] for v in runs]):.1f} s CPU per run ({len(runs)} runs).")
+    ok, bad, none = 0, [], []
+    for table in sorted({r["table"] for r in rows}):
+        for cell in dict.fromkeys(r["cell"] for r in rows if r["table"] == table):
+            for sampler in dict.fromkeys(r["sampler"] for r in rows if r["table"] == table and r["cell"] == cell):
+                group = [r for r in rows if r["table"] == table and r["cell"] == cell and r["sampler"] == sampler]
+                solvers = [k for k in group[0]["solvers"] if not k.startswith("connected")]
+                ex = [_excess(st["best"], st["b"]) for st in (_run_optimum(g, solvers) for g in group) if st["b"] is not None]
+                if not ex:
+                    none.append(f"{table} {cell} {sampler}")
+                elif np.mean(ex) <= target_pct:
+                    ok += 1
+                else:
+                    bad.append(f"{table} {cell} {sampler} ({np.mean(ex):.1f} %)")
+    out.append(f"Best cover's mean excess <= {target_pct:g} %: {ok} of {ok + len(bad) + len(none)} cell x sampler rows; "
+               f"above: {'; '.join(bad) or 'none'}" + (f"; no bound in any run: {'; '.join(none)}" if none else "") + ".")
+    return out
 
 
 def _run_optimum(run, solvers) -> dict:

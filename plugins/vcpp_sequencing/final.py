@@ -20,7 +20,7 @@ NEAREST = 8
 NEAREST nearest chosen nodes on the bounds: the edges a good tour uses. Without them, re-solving
 only on the legs of tours already tried left mission 30's rkga-sctsp set (98 viewpoints, legs
 around buildings) 3.0 % above LKH-3 on all exact legs after 10 rounds."""
-FINAL_ROUNDS = 10
+FINAL_ROUNDS = 40
 """LKH-3 re-solves at most this often on the refined matrix (while its tour's exact legs were
 dearer than the bounds it searched on)."""
 

@@ -125,8 +125,8 @@ def _round(vis, target, weight, noise: float, rng) -> list[int]:
 
 
 class LpRoundSolver(StageBase):
-    """Fast near-optimal cover: greedy, the LP relaxation, LP-guided randomised rounding and
-    local search (drop redundant, 2-for-1 swap, re-cover three views with two), meeting
+    """Fast near-optimal cover: greedy, the LP relaxation (row generation on dense full covers),
+    the MIP restricted to the LP's support, LP-guided randomised rounding and local search (drop redundant, 2-for-1 swap, re-cover three views with two), meeting
     multiplicity gamma on the share delta of the patches. Never worse than greedy. Status
     "optimal" when the cover reaches the LP bound (``lower_bound``), else "heuristic"."""
 

@@ -13,7 +13,7 @@ from PIL import Image
 
 from vcpp.cli import main
 from vcpp.view.browser import console_lines, run_page
-from vcpp.view.layers import CLASSES, coverage_class, join_legs, split_at_home
+from vcpp.view.layers import CLASSES, coverage_class, fleet_paths, join_legs, split_at_home
 
 MISSIONS = Path(__file__).resolve().parents[1] / "missions"
 needs_chromium = pytest.mark.skipif(not (shutil.which("chromium") or shutil.which("chromium-browser")),
@@ -34,6 +34,16 @@ def test_path_is_split_into_sorties_at_home():
     sorties = split_at_home(path, home)
     assert [len(s) for s in sorties] == [4, 3]
     assert all(np.allclose(s[0], home) and np.allclose(s[-1], home) for s in sorties)
+
+
+def test_fleet_sorties_are_drawn_per_vehicle():
+    fleet = {"sorties": [{"vehicle": 1, "legs": [[[[0, 0, 0], [0, 0, 5]], 1.0], [[[0, 0, 5], [0, 0, 0]], 1.0]]},
+                         {"vehicle": 2, "legs": [[[[9, 0, 0], [9, 0, 5], [9, 0, 0]], 2.0]]},
+                         {"vehicle": 1, "legs": [[[[0, 0, 0], [1, 0, 5], [0, 0, 0]], 2.0]]}],
+             "vehicles": [{"vehicle": 1, "home_m": [0, 0, 0]}, {"vehicle": 2, "home_m": [9, 0, 0]}]}
+    paths, names, homes = fleet_paths(fleet)
+    assert names == ["vehicle 1 sortie 1", "vehicle 2 sortie 1", "vehicle 1 sortie 2"]
+    assert [len(p) for p in paths] == [3, 3, 3] and homes.tolist() == [[0, 0, 0], [9, 0, 0]]
 
 
 def plan(tmp_path: Path, mission: str, edit=None) -> Path:

@@ -39,11 +39,12 @@ def scene(layers: Layers) -> trimesh.Scene:
         line = trimesh.load_path(path)
         line.colors = np.tile(_rgba(PATH_COLOURS[s % len(PATH_COLOURS)]), (len(line.entities), 1))
         out.add_geometry(line, node_name=f"path_{s + 1}", geom_name=f"path_{s + 1}")
-    if layers.home_m is not None:
+    for k, point in enumerate(layers.homes_m):
         home = trimesh.creation.icosphere(radius=0.01 * max(layers.targets.scale, 1.0))
-        home.apply_translation(layers.home_m)
+        home.apply_translation(point)
         home.visual.face_colors = _rgba("#000000")
-        out.add_geometry(home, node_name="home", geom_name="home")
+        name = "home" if k == 0 else f"home_{k + 1}"
+        out.add_geometry(home, node_name=name, geom_name=name)
     return out
 
 

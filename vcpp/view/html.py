@@ -61,14 +61,15 @@ def figure(layers: Layers):
             noun = "patch" if len(tris) == 1 else "patches"
             traces.append(_mesh(tris.reshape(-1, 3), faces, name=f"{label}: {len(tris)} {noun}", color=colour))
     traces += _camera_traces(layers)
-    for s, path in enumerate(layers.paths_m):
+    for s, (path, label) in enumerate(zip(layers.paths_m, layers.path_names)):
         length = float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
-        name = f"{layers.path_label} {s + 1}: {length:.1f} m" if len(layers.paths_m) > 1 else f"{layers.path_label}: {length:.1f} m"
+        name = f"{label}: {length:.1f} m"
         traces.append(go.Scatter3d(x=path[:, 0], y=path[:, 1], z=path[:, 2], mode="lines", name=name,
                                    line=dict(color=PATH_COLOURS[s % len(PATH_COLOURS)], width=5)))
-    if layers.home_m is not None:
-        h = layers.home_m
-        traces.append(go.Scatter3d(x=[h[0]], y=[h[1]], z=[h[2]], mode="markers+text", text=["home"],
+    if len(layers.homes_m):
+        h = layers.homes_m
+        text = ["home"] if len(h) == 1 else [f"home {k + 1}" for k in range(len(h))]
+        traces.append(go.Scatter3d(x=h[:, 0], y=h[:, 1], z=h[:, 2], mode="markers+text", text=text,
                                    name="home", marker=dict(symbol="diamond", size=8, color="black")))
     fig = go.Figure(traces)
     title = "<br>".join(summary_lines(layers.summary))

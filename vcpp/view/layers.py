@@ -32,8 +32,8 @@ class Layers:
     frustums_m: np.ndarray         # (n, 5, 3): centre then 4 image corners, visiting order
     positions_m: np.ndarray        # (n, 3) camera centres, visiting order
     paths_m: tuple[np.ndarray, ...]  # one polyline per sortie (or the arm's tool path)
-    path_label: str                # "sortie" or "tool path"
-    home_m: np.ndarray | None
+    path_names: tuple[str, ...]    # "sortie 2", "vehicle 1 sortie 1", "tool path"
+    homes_m: np.ndarray            # (h, 3) take-off points (one per vehicle of a fleet)
     summary: dict[str, Any]
 
 
@@ -57,7 +57,14 @@ def read_layers(plan_dir: Path) -> Layers:
     route = raw.get("route", {})
     home = np.asarray(route["home_m"], float) if route.get("home_m") is not None else None
     platform = str(raw.get("stages", {}).get("platform", {}).get("name", ""))
-    paths = split_at_home(join_legs(route.get("legs", [])), home)
+    fleet = raw.get("platform", {}).get("fleet") if isinstance(raw.get("platform"), dict) else None
+    if fleet:
+        paths, names, homes = fleet_paths(fleet)
+    else:
+        paths = split_at_home(join_legs(route.get("legs", [])), home)
+        label = "tool path" if platform == "arm" else "sortie"
+        names = [label if len(paths) == 1 else f"{label} {k + 1}" for k in range(len(paths))]
+        homes = np.zeros((0, 3)) if home is None else home[None]
     diagonal = float(np.linalg.norm(np.ptp(targets.bounds, axis=0)))
     cam = record.camera
     depth = float(np.clip(FRUSTUM_SHARE * diagonal, cam.depth_min_m, cam.depth_max_m))
@@ -66,8 +73,21 @@ def read_layers(plan_dir: Path) -> Layers:
                   patch_class=coverage_class(counts, gamma),
                   frustums_m=frustums(record.viewpoints.positions_m, record.viewpoints.rotations, cam, depth),
                   positions_m=record.viewpoints.positions_m, paths_m=tuple(paths),
-                  path_label="tool path" if platform == "arm" else "sortie",
-                  home_m=home, summary=summary)
+                  path_names=tuple(names), homes_m=homes, summary=summary)
+
+
+def fleet_paths(fleet: dict) -> tuple[list[np.ndarray], list[str], np.ndarray]:
+    """A fleet plan's sorties (plan.json platform.fleet): polylines, 'vehicle v sortie k', homes."""
+    paths, names, count = [], [], {}
+    for sortie in fleet.get("sorties", []):
+        v = int(sortie["vehicle"])
+        count[v] = count.get(v, 0) + 1
+        path = join_legs([{"points_m": leg[0]} for leg in sortie["legs"]])
+        if len(path) >= 2:
+            paths.append(path)
+            names.append(f"vehicle {v} sortie {count[v]}")
+    homes = np.array([v["home_m"] for v in fleet.get("vehicles", [])], float).reshape(-1, 3)
+    return paths, names, homes
 
 
 def frustums(positions_m: np.ndarray, rotations: np.ndarray, camera, depth_m: float) -> np.ndarray:

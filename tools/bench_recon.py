@@ -78,21 +78,28 @@ def run_once(args) -> dict:
     return record(report, wall, (cpu1.user - cpu0.user) + (cpu1.system - cpu0.system))
 
 
-def run_mission(path: Path) -> dict:
-    """Plan the mission and run its checks as `vcpp plan` does; the recon check's record."""
+def run_mission(path: Path, overrides: dict | None = None) -> dict:
+    """Plan the mission and run its checks as `vcpp plan` does (the recon check's options
+    changed by ``overrides``); the recon check's record."""
+    import dataclasses
+
     from vcpp.model.mission import load_mission
     from vcpp.outputs import run_checks, write_outputs
     from vcpp.pipeline import context, run
 
     plugins = load_plugins()
     mission = load_mission(path)
+    if overrides:
+        checks = tuple(dataclasses.replace(c, options={**c.options, **overrides}) if c.name == "recon" else c
+                       for c in mission.checks)
+        mission = dataclasses.replace(mission, checks=checks)
     with tempfile.TemporaryDirectory() as tmp:
         plan = run(mission, plugins)
         write_outputs(plan, Path(tmp), plugins)
         cpu0, wall0 = os.times(), time.perf_counter()
         (report,) = [r for r in run_checks(plan, Path(tmp), plugins, context(mission)) if r.checker == "recon"]
         wall, cpu1 = time.perf_counter() - wall0, os.times()
-    return {"mission": path.name, **record(report, wall, (cpu1.user - cpu0.user) + (cpu1.system - cpu0.system))}
+    return {"mission": path.name, "overrides": overrides or {}, **record(report, wall, (cpu1.user - cpu0.user) + (cpu1.system - cpu0.system))}
 
 
 def refit(model_dir: Path, plan_dir: Path) -> dict:
@@ -155,16 +162,26 @@ def main() -> None:
     parser.add_argument("--register-min-inliers", type=int, default=30)
     parser.add_argument("--missions", type=Path, nargs="*", default=None)
     parser.add_argument("--json", type=Path, default=None, help="write the raw records here")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="with --missions: change a recon check option (TOML value)")
+    parser.add_argument("--format", type=Path, nargs="*", default=None,
+                        help="print the seed table of --missions record files")
     parser.add_argument("--refit", type=Path, default=None, help="a COLMAP model to score both ways")
     parser.add_argument("--plan", type=Path, default=None, help="the plan folder --refit scores against")
     args = parser.parse_args()
+    if args.format:
+        print(seed_table([r for f in args.format for r in json.loads(f.read_text())]))
+        return
     if args.refit:
         result = refit(args.refit, args.plan)
         print(json.dumps(result, indent=1))
         write_records(args.json, [result])
         return
     if args.missions:
-        records = [run_mission(m) for m in args.missions]
+        import tomllib
+
+        overrides = {k: tomllib.loads(f"v = {v}")["v"] for k, _, v in (o.partition("=") for o in args.set)}
+        records = [run_mission(m, overrides) for m in args.missions]
         for r in records:
             print(f"{r['mission']}: {r['verdict']}  (wall {r['wall_s']:.0f} s, CPU {r['cpu_s']:.0f} s, load {r['load_average']:.1f})")
             for run in r["runs"]:
@@ -180,6 +197,28 @@ def main() -> None:
         values = [r[key] for r in runs if isinstance(r[key], (int, float)) and r[key] is not None]
         if values:
             print(f"  {key:26s} median {statistics.median(values):10.3f}   runs {[round(v, 3) for v in values]}")
+
+
+def seed_table(records: list[dict]) -> str:
+    """The five-seed table of BENCHMARKS.md from --missions records (min-max over the seeds)."""
+    def span(runs, key, fmt):
+        values = [r[key] for r in runs if r[key] is not None]
+        if not values:
+            return "-"
+        lo, hi = format(min(values), fmt), format(max(values), fmt)
+        return lo if lo == hi else f"{lo}-{hi}"
+
+    rows = ["| mission | settings changed | verdict | registered | placed | models | recall at 2 % "
+            "| median camera error | check CPU |", "|---|---|---|---|---|---|---|---|---|"]
+    for r in records:
+        runs = r["runs"]
+        changed = ", ".join(f"{k} = {v}" for k, v in r.get("overrides", {}).items()) or "-"
+        verdict = r["verdict"].removeprefix("recon: ").split(":")[0]
+        rows.append(f"| {r['mission'][:2]} | {changed} | {verdict} | {span(runs, 'registered', 'd')} "
+                    f"| {span(runs, 'placed', 'd')} | {span(runs, 'models', 'd')} "
+                    f"| {span(runs, 'recall', '.3f')} | {span(runs, 'median_position_error_m', '.3f')} m "
+                    f"| {r['cpu_s']:.0f} s |")
+    return "\n".join(rows)
 
 
 def write_records(path: Path | None, records: list[dict]) -> None:

@@ -12,7 +12,7 @@ from vcpp.model.scene import Scene
 from vcpp_multirotor.collision import SceneCollider
 from vcpp_multirotor.options import MultirotorOptions
 from vcpp_multirotor.planner import MARGIN, LegPlanner, default_step_m
-from vcpp_multirotor.timing import Speeds
+from vcpp_multirotor.timing import Kinematics, Speeds
 
 
 class Airspace:
@@ -26,10 +26,11 @@ class Airspace:
         self.fence = shapely.Polygon(self.fence_m) if self.fence_m is not None else None
         if self.fence is not None and not self.fence.is_valid:
             raise MissionError("platform.geofence_m", "the geofence polygon intersects itself")
-        self.collider = SceneCollider(scene.solids, o.clearance_m * MARGIN + 0.005,
+        self.collider = SceneCollider(scene.solids, (o.clearance_m + o.position_error_m) * MARGIN + 0.005,
                                       parts=scene.targets + scene.obstacles)
         self.speeds = Speeds(cruise_m_s=o.cruise_speed_m_s, climb_m_s=o.climb_speed_m_s,
                              descent_m_s=o.descent_speed_m_s, yaw_rate_deg_s=o.yaw_rate_deg_s)
+        self.kinematics = kinematics(o, self.speeds)
         self.home_m = home_position_m(scene, o, self.ground_z_m)
         self._planner: LegPlanner | None = None
 
@@ -75,6 +76,12 @@ class Airspace:
                                        min_altitude_m=o.min_altitude_m, max_altitude_m=o.max_altitude_m,
                                        bounds_m=bounds, step_m=step, fence=self.fence)
         return self._planner
+
+
+def kinematics(o: MultirotorOptions, speeds: Speeds) -> Kinematics:
+    return Kinematics(speeds=speeds, accel_m_s2=o.accel_m_s2, accel_z_m_s2=o.accel_z_m_s2, jerk_m_s3=o.jerk_m_s3,
+                      yaw_accel_deg_s2=o.yaw_accel_deg_s2, land_speed_m_s=o.land_speed_m_s,
+                      land_alt_low_m=o.land_alt_low_m, rtl_loiter_s=o.rtl_loiter_s, wind_m_s=o.wind_m_s)
 
 
 def fence_polygon_m(scene: Scene, o: MultirotorOptions) -> np.ndarray | None:

@@ -7,10 +7,17 @@ import numpy as np
 from vcpp.errors import StageError
 
 
+def usable_s(battery_s: float, reserve: float) -> float:
+    """The flight time a sortie may use: the battery less its reserve fraction."""
+    return float(battery_s) * (1.0 - float(reserve))
+
+
 def split_sorties(n: int, from_home_s: np.ndarray, to_home_s: np.ndarray, between_s: np.ndarray,
                   hover_s: float, budget_s: float) -> list[tuple[int, int]]:
     """Optimal split (Beasley's route-first, cluster-second DP) of visits 0..n-1, in order, into
-    consecutive [start, stop) sorties minimising total time with every sortie <= ``budget_s``.
+    consecutive [start, stop) sorties minimising total time with every sortie <= ``budget_s``
+    (pass ``usable_s(battery_s, reserve)``; the times should be flown times, take-off and landing
+    in the home legs, e.g. ``MultirotorTravel.travel_s``).
 
     from_home_s / to_home_s : (n,) home -> visit i, visit i -> home
     between_s               : (n-1,) visit i -> visit i+1
@@ -21,7 +28,7 @@ def split_sorties(n: int, from_home_s: np.ndarray, to_home_s: np.ndarray, betwee
     if np.any(alone > budget_s):
         i = int(np.argmax(alone > budget_s))
         raise StageError(f"viewpoint {i} alone needs {alone[i]:.0f} s from home and back, "
-                         f"more than battery_s = {budget_s:g} s")
+                         f"more than the usable {budget_s:g} s of a battery")
     prefix = np.concatenate([[0.0], np.cumsum(between_s)])
     best = np.full(n + 1, np.inf)
     best[0] = 0.0
@@ -35,7 +42,7 @@ def split_sorties(n: int, from_home_s: np.ndarray, to_home_s: np.ndarray, betwee
             if t <= budget_s and best[start] + t < best[stop]:
                 best[stop], cut[stop] = best[start] + t, start
     if not np.isfinite(best[n]):  # unreachable: single visits always fit
-        raise StageError(f"no split of the tour fits battery_s = {budget_s:g} s")
+        raise StageError(f"no split of the tour fits the usable {budget_s:g} s of a battery")
     out, stop = [], n
     while stop > 0:
         out.append((int(cut[stop]), stop))

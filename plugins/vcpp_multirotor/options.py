@@ -13,8 +13,14 @@ Pairs = tuple[tuple[float, float], ...]
 class MultirotorOptions(Options):
     """Speeds in m/s, yaw rate in deg/s, altitudes in metres above the scene's ground, the
     geofence as a polygon of local (east, north) metres or (lat, lon) degrees, ``battery_s`` the
-    flight time one battery allows (None: one sortie), ``hover_s`` the settle time per shot
-    (the thesis's omega_0)."""
+    flight time one battery allows (None: one sortie) of which ``battery_reserve`` is kept
+    unused, ``hover_s`` the hold per shot (the thesis's omega_0). The flown time is modelled with
+    the autopilot's acceleration (``accel_m_s2`` horizontal, ``accel_z_m_s2`` vertical), jerk and
+    yaw acceleration limits (defaults: ArduPilot Copter's WPNAV_ACCEL, WPNAV_ACCEL_Z, WPNAV_JERK,
+    ATC_ACCEL_Y_MAX; climb/descent: WPNAV_SPEED_UP/DN), its landing (LAND_SPEED below
+    LAND_ALT_LOW, RTL_LOIT_TIME) and a steady head wind of ``wind_m_s`` on every leg.
+    ``position_error_m``: how far the vehicle may stray from the planned path (GNSS and tracking);
+    the clearance is planned and proven with it added."""
 
     home_m: tuple[float, float, float] | None = None
     """take-off and landing point, local (east, north, up) metres (default: 10 m + clearance beyond the scene's south-west corner, on the ground)"""
@@ -44,15 +50,44 @@ class MultirotorOptions(Options):
     """the geofence as (lat, lon) degrees instead of geofence_m"""
     battery_s: float | None = None
     """flight time one battery allows; longer tours are split into sorties (none: one sortie)"""
+    battery_reserve: float = 0.2
+    """share of battery_s a sortie keeps unused (its planned flown time is at most battery_s x (1 - reserve))"""
     roadmap_step_m: float | None = None
     """lattice spacing of the detour roadmap (default: max(clearance, scene extent / 40, 1 m))"""
+    accel_m_s2: float = 2.5
+    """horizontal acceleration limit of the autopilot (ArduPilot WPNAV_ACCEL)"""
+    accel_z_m_s2: float = 1.0
+    """vertical acceleration limit (ArduPilot WPNAV_ACCEL_Z)"""
+    jerk_m_s3: float = 1.0
+    """jerk limit of the S-curves (ArduPilot WPNAV_JERK)"""
+    yaw_accel_deg_s2: float = 270.0
+    """yaw acceleration limit (ArduPilot ATC_ACCEL_Y_MAX)"""
+    land_speed_m_s: float = 0.5
+    """final descent speed below land_alt_low_m (ArduPilot LAND_SPEED)"""
+    land_alt_low_m: float = 10.0
+    """height above home below which the landing slows to land_speed_m_s (ArduPilot LAND_ALT_LOW)"""
+    rtl_loiter_s: float = 5.0
+    """hover above home before the landing (ArduPilot RTL_LOIT_TIME)"""
+    wind_m_s: float = 0.0
+    """steady head wind assumed on every leg (slows the horizontal speed; a time margin)"""
+    position_error_m: float = 0.5
+    """how far the vehicle may stray from the planned path (GNSS, tracking); added to the clearance"""
 
     def __post_init__(self) -> None:
-        for key in ("cruise_speed_m_s", "climb_speed_m_s", "descent_speed_m_s", "yaw_rate_deg_s"):
+        for key in ("cruise_speed_m_s", "climb_speed_m_s", "descent_speed_m_s", "yaw_rate_deg_s", "accel_m_s2",
+                    "accel_z_m_s2", "jerk_m_s3", "yaw_accel_deg_s2", "land_speed_m_s"):
             if getattr(self, key) <= 0:
                 raise ValueError(f"{key}: must be positive, got {getattr(self, key)}")
         if self.hover_s < 0 or self.clearance_m < 0:
             raise ValueError("hover_s, clearance_m: must be >= 0")
+        for key in ("land_alt_low_m", "rtl_loiter_s", "wind_m_s", "position_error_m"):
+            if getattr(self, key) < 0:
+                raise ValueError(f"{key}: must be >= 0, got {getattr(self, key)}")
+        if self.wind_m_s >= self.cruise_speed_m_s:
+            raise ValueError(f"wind_m_s: a head wind of {self.wind_m_s:g} m/s stops a vehicle cruising at "
+                             f"{self.cruise_speed_m_s:g} m/s")
+        if not 0 <= self.battery_reserve < 1:
+            raise ValueError(f"battery_reserve: a fraction in [0, 1), got {self.battery_reserve}")
         if self.min_altitude_m < 0 or self.min_altitude_m >= self.max_altitude_m:
             raise ValueError(f"min_altitude_m: must be >= 0 and below max_altitude_m "
                              f"({self.min_altitude_m} vs {self.max_altitude_m})")

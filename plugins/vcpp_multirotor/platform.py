@@ -11,7 +11,7 @@ from vcpp.model.viewpoints import Viewpoints
 from vcpp.stages import HOME, Leg, Route, Selection, StageBase, StageContext
 
 from vcpp_multirotor.airspace import Airspace
-from vcpp_multirotor.battery import split_sorties
+from vcpp_multirotor.battery import split_sorties, usable_s
 from vcpp_multirotor.options import MultirotorOptions
 from vcpp_multirotor.tour import nearest_neighbour_2opt
 from vcpp_multirotor.travel import MultirotorTravel
@@ -48,7 +48,7 @@ class MultirotorPlatform(StageBase):
         air.check_home()
         planner = air.planner(np.vstack([candidates.positions_m, air.home_m[None]]))
         return MultirotorTravel(candidates.positions_m, headings_deg(candidates.rotations), air.home_m,
-                                air.takeoff_m, air.speeds, self.options.hover_s, planner)
+                                air.takeoff_m, air.speeds, self.options.hover_s, planner, air.kinematics)
 
     def route(self, scene: Scene, candidates: Viewpoints, selection: Selection, travel, ctx: StageContext) -> Route:
         if not isinstance(travel, MultirotorTravel):  # e.g. a model built before filtering
@@ -89,7 +89,7 @@ class MultirotorPlatform(StageBase):
         home = np.full(n, HOME)
         return split_sorties(n, travel.travel_s(home, order), travel.travel_s(order, home),
                              travel.travel_s(order[:-1], order[1:]), travel.inspection_s,
-                             self.options.battery_s)
+                             usable_s(self.options.battery_s, self.options.battery_reserve))
 
     def _extras(self, scene: Scene, parts: list[dict]) -> dict:
         o, air = self.options, self.airspace(scene)
@@ -100,6 +100,7 @@ class MultirotorPlatform(StageBase):
             "cruise_speed_m_s": o.cruise_speed_m_s, "climb_speed_m_s": o.climb_speed_m_s,
             "descent_speed_m_s": o.descent_speed_m_s, "yaw_rate_deg_s": o.yaw_rate_deg_s,
             "hold_s": o.hover_s, "battery_s": o.battery_s, "takeoff_m": air.takeoff_m.tolist(),
+            "battery_reserve": o.battery_reserve, "position_error_m": o.position_error_m, "accel_m_s2": o.accel_m_s2,
         }
 
 

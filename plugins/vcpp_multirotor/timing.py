@@ -1,4 +1,4 @@
-"""Flight time of straight segments and polylines at the multirotor's speeds."""
+"""Flight time of a multirotor: straight-line lower bounds, and the jerk-limited flown time."""
 
 from __future__ import annotations
 
@@ -11,7 +11,8 @@ import numpy as np
 @dataclass(frozen=True, kw_only=True)
 class Speeds:
     """Horizontal and vertical speeds are flown together, so a segment takes the longer of the two;
-    the heading turn runs during the leg, so a leg takes at least the turn time."""
+    the heading turn runs during the leg, so a leg takes at least the turn time. A lower bound of
+    the flown time (no acceleration): the tour solvers' and the roadmap's cost."""
 
     cruise_m_s: float
     climb_m_s: float
@@ -36,3 +37,107 @@ class Speeds:
 
     def turn_s(self, yaw_change_deg: np.ndarray) -> np.ndarray:
         return np.asarray(yaw_change_deg, float) / self.yaw_rate_deg_s
+
+
+@dataclass(frozen=True, kw_only=True)
+class Kinematics:
+    """How the autopilot flies a mission (defaults: ArduPilot Copter 4.7's parameters, read from
+    its SITL: WPNAV_SPEED_UP/DN 250/150 cm/s, WPNAV_ACCEL 250 cm/s^2, WPNAV_ACCEL_Z 100 cm/s^2,
+    WPNAV_JERK 1 m/s^3, ATC_ACCEL_Y_MAX 270 deg/s^2, LAND_SPEED 50 cm/s below LAND_ALT_LOW 10 m,
+    RTL_LOIT_TIME 5 s). Every leg between two stops (shots, the take-off point, the point above
+    home) is an S-curve along each straight segment: speed, acceleration and jerk limited along
+    the track by the horizontal and vertical limits (ArduPilot's ``kinematic_limit``); at a
+    pass-through point the next segment's acceleration overlaps the previous one's braking.
+    ``stop_s`` is the settle per stop before the hold starts, ``land_detect_s`` the time from
+    touching down to disarming; both calibrated on SITL flights (BENCHMARKS.md)."""
+
+    speeds: Speeds
+    accel_m_s2: float = 2.5
+    accel_z_m_s2: float = 1.0
+    jerk_m_s3: float = 1.0
+    yaw_accel_deg_s2: float = 270.0
+    land_speed_m_s: float = 0.5
+    land_alt_low_m: float = 10.0
+    rtl_loiter_s: float = 5.0
+    stop_s: float = 1.0
+    land_detect_s: float = 1.0
+    wind_m_s: float = 0.0
+
+    def path_s(self, points: np.ndarray) -> float:
+        """Time from rest at points[0] to rest at points[-1] through the points between."""
+        p = np.asarray(points, float).reshape(-1, 3)
+        d = np.diff(p, axis=0)
+        lengths = np.linalg.norm(d, axis=1)
+        keep = lengths > 1e-9
+        if not keep.any():
+            return 0.0
+        total, prev_brake = 0.0, 0.0
+        for delta, length in zip(d[keep], lengths[keep]):
+            v, a = self._limits(delta / length)
+            t, ramp = rest_to_rest_s(length, v, a, self.jerk_m_s3)
+            total += t - min(prev_brake, ramp)
+            prev_brake = ramp
+        return total + self.stop_s
+
+    def turn_s(self, yaw_change_deg: float) -> float:
+        """A heading change at the mission's yaw rate, with the yaw acceleration limit."""
+        w, alpha = self.speeds.yaw_rate_deg_s, self.yaw_accel_deg_s2
+        change = abs(float(yaw_change_deg))
+        if change <= 0:
+            return 0.0
+        if change < w * w / alpha:
+            return 2.0 * math.sqrt(change / alpha)
+        return change / w + w / alpha
+
+    def takeoff_s(self, height_m: float) -> float:
+        return self.path_s(np.array([[0.0, 0.0, 0.0], [0.0, 0.0, height_m]]))
+
+    def landing_s(self, height_m: float, rtl: bool = True) -> float:
+        """From rest ``height_m`` above home to disarmed: RTL's loiter, the descent at the
+        descent speed down to ``land_alt_low_m``, then at ``land_speed_m_s``."""
+        h = max(float(height_m), 0.0)
+        high = max(h - self.land_alt_low_m, 0.0)
+        fast = self.path_s(np.array([[0.0, 0.0, h], [0.0, 0.0, h - high]])) - self.stop_s if high > 0 else 0.0
+        slow = (h - high) / self.land_speed_m_s
+        return (self.rtl_loiter_s if rtl else 0.0) + fast + slow + self.land_detect_s
+
+    def _limits(self, unit: np.ndarray) -> tuple[float, float]:
+        """Speed and acceleration along a unit direction within the horizontal and vertical limits."""
+        s = self.speeds
+        h, z = math.hypot(unit[0], unit[1]), float(unit[2])
+        v_xy = max(s.cruise_m_s - self.wind_m_s, 1e-3)
+        v = kinematic_limit(h, z, v_xy, s.climb_m_s, s.descent_m_s)
+        a = kinematic_limit(h, z, self.accel_m_s2, self.accel_z_m_s2, self.accel_z_m_s2)
+        return v, a
+
+
+def kinematic_limit(h: float, z: float, xy_max: float, up_max: float, down_max: float) -> float:
+    """The largest magnitude along (h, z) (h horizontal, z vertical part of a unit vector) whose
+    horizontal part is <= xy_max and vertical part within the up / down limits."""
+    out = math.inf
+    if h > 1e-9:
+        out = xy_max / h
+    if z > 1e-9:
+        out = min(out, up_max / z)
+    elif z < -1e-9:
+        out = min(out, down_max / -z)
+    return out
+
+
+def rest_to_rest_s(length_m: float, v_max: float, a_max: float, j_max: float) -> tuple[float, float]:
+    """(time, ramp time) of a jerk-limited rest-to-rest move over ``length_m``: the closed form of
+    the 7-phase S-curve (ramp = the time to reach the peak speed, the same to brake)."""
+
+    def ramp_s(v: float) -> float:
+        return v / a_max + a_max / j_max if v * j_max >= a_max * a_max else 2.0 * math.sqrt(v / j_max)
+
+    full = ramp_s(v_max)
+    if length_m >= v_max * full:
+        return length_m / v_max + full, full
+    # peak speed vp < v_max with vp * ramp(vp) = length
+    vp = (length_m * math.sqrt(j_max) / 2.0) ** (2.0 / 3.0)
+    if vp * j_max >= a_max * a_max:
+        k = a_max / j_max
+        vp = a_max * (-k + math.sqrt(k * k + 4.0 * length_m / a_max)) / 2.0
+    ramp = ramp_s(vp)
+    return 2.0 * ramp, ramp

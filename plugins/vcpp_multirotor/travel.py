@@ -7,7 +7,7 @@ import numpy as np
 from vcpp.errors import StageError
 from vcpp.stages import HOME
 
-from vcpp_multirotor.timing import Speeds
+from vcpp_multirotor.timing import Kinematics, Speeds
 
 UNREACHABLE_S = 1.0e6
 """Travel time reported for a pair with no collision-free connection (kept finite for solvers)."""
@@ -18,11 +18,14 @@ class MultirotorTravel:
     vertically between home and the take-off point above it.
 
     ``lower_bound_s``: straight-line time at the speeds (and the heading turn), vectorised.
-    ``travel_s``: the planned leg's time: the straight segment when it keeps the clearance, else
-    the roadmap's detour; computed once per pair and cached."""
+    ``travel_s``: the planned leg's flown time (``kinematics``: from rest to rest, through the
+    detour's corners, the take-off from home and the landing at home included): the straight
+    segment when it keeps the clearance, else the roadmap's detour; computed once per pair and
+    cached. Without ``kinematics`` a leg takes its lower bound along the planned path."""
 
     def __init__(self, positions_m: np.ndarray, headings_deg: np.ndarray, home_m: np.ndarray,
-                 takeoff_m: np.ndarray, speeds: Speeds, hover_s: float, planner):
+                 takeoff_m: np.ndarray, speeds: Speeds, hover_s: float, planner,
+                 kinematics: Kinematics | None = None):
         self.positions_m = np.asarray(positions_m, float)
         self.points = np.vstack([self.positions_m, takeoff_m[None]])  # HOME (-1) -> take-off point
         self.headings = np.concatenate([np.asarray(headings_deg, float), [np.nan]])
@@ -31,6 +34,7 @@ class MultirotorTravel:
         self.node_candidate = np.arange(len(self.positions_m))
         self.inspection_s = float(hover_s)
         self.speeds = speeds
+        self.kinematics = kinematics
         self.planner = planner
         self._paths: dict[tuple[int, int], np.ndarray | None] = {}
         self.exact_calls = 0
@@ -55,7 +59,16 @@ class MultirotorTravel:
         path = self.leg_points(a, b)
         if path is None:
             return UNREACHABLE_S
-        t = max(self.speeds.polyline_s(path), float(self._turn_s(np.array(a), np.array(b))))
+        k = self.kinematics
+        if k is None:
+            return float(max(self.speeds.polyline_s(path), float(self._turn_s(np.array(a), np.array(b)))))
+        up = float(self.takeoff_m[2] - self.home_m[2])
+        core = path[(1 if a == HOME else 0):len(path) - (1 if b == HOME else 0)]
+        t = k.path_s(core) if len(core) > 1 else 0.0
+        ha, hb = self.headings[a], self.headings[b]
+        if not (np.isnan(ha) or np.isnan(hb)):
+            t = max(t, k.turn_s(abs((hb - ha + 180.0) % 360.0 - 180.0)))
+        t += (k.takeoff_s(up) if a == HOME else 0.0) + (k.landing_s(up) if b == HOME else 0.0)
         return float(t)
 
     def leg_points(self, a: int, b: int) -> np.ndarray | None:

@@ -32,7 +32,7 @@ name = "greedy"
 name = "multirotor"
 clearance_m = 2.0
 hover_s = 5.0
-battery_s = 60.0
+battery_s = 150.0
 """
 
 

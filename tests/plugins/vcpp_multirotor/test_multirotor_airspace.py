@@ -31,12 +31,19 @@ def test_the_platform_passes_the_conformance_checks():
 
 def test_clearance_is_exact_at_the_boundary():
     scene = box_scene()
-    p = platform(clearance_m=2.0, min_altitude_m=1.0)
+    p = platform(clearance_m=2.0, min_altitude_m=1.0, position_error_m=0.0)
     pts = np.array([[6.9, 0, 5], [7.1, 0, 5],         # 1.9 m and 2.1 m from a wall
                     [0, 0, 11.9], [0, 0, 12.1],       # above the roof
                     [6.0, 6.0, 5.0], [6.5, 6.5, 5.0],  # off the vertical edge: 1.41 m, 2.12 m
                     [0.0, 0.0, 5.0]])                 # inside the box
     assert p.admissible(scene, pts).tolist() == [False, True, False, True, False, True, False]
+
+
+def test_the_position_error_widens_the_clearance():
+    scene = box_scene()
+    p = platform(clearance_m=2.0, min_altitude_m=1.0, position_error_m=0.5)
+    pts = np.array([[7.4, 0, 5], [7.6, 0, 5], [0, 0, 12.4], [0, 0, 12.6]])  # 2.4 / 2.6 m from a face
+    assert p.admissible(scene, pts).tolist() == [False, True, False, True]
 
 
 def test_altitude_band_and_geofence_filter():

@@ -28,7 +28,7 @@ def test_split_is_optimal_for_the_given_order():
 
 
 def test_a_viewpoint_out_of_range_is_reported():
-    with pytest.raises(StageError, match="viewpoint 1 alone needs 102 s from home and back, more than battery_s = 60 s"):
+    with pytest.raises(StageError, match="viewpoint 1 alone needs 102 s from home and back, more than the usable 60 s of a battery"):
         split_sorties(2, np.array([10.0, 50.0]), np.array([10.0, 50.0]), np.array([5.0]), 2.0, 60.0)
 
 
@@ -45,18 +45,18 @@ def test_a_long_tour_is_split_into_sorties_within_the_budget(tmp_path):
     vps = ring_of_viewpoints()
     opts = {"clearance_m": 2.0, "home_m": [-40.0, 0.0, 0.0], "hover_s": 3.0, "cruise_speed_m_s": 4.0}
     single = MultirotorPlatform(parse_options(MultirotorPlatform.Options, opts, "platform"))
-    split = MultirotorPlatform(parse_options(MultirotorPlatform.Options, {**opts, "battery_s": 60.0}, "platform"))
+    split = MultirotorPlatform(parse_options(MultirotorPlatform.Options, {**opts, "battery_s": 150.0}, "platform"))
     ctx = testing.context()
     sel = Selection(chosen=np.arange(len(vps)), status="heuristic")
     one = single.route(scene, vps, sel, single.travel_model(scene, vps, ctx), ctx)
     many = split.route(scene, vps, sel, split.travel_model(scene, vps, ctx), ctx)
-    assert one.total_s > 60.0 and len(one.extras["sorties"]) == 1
+    assert one.total_s > 150.0 and len(one.extras["sorties"]) == 1
     sorties = many.extras["sorties"]
     assert len(sorties) >= 2
     assert [s["visits"] for s in sorties] == [(a, b) for a, b in zip([0] + [s["visits"][1] for s in sorties[:-1]], [s["visits"][1] for s in sorties])]
     assert sorties[-1]["visits"][1] == len(vps)
     for s in sorties:
-        assert s["duration_s"] <= 60.0 + 1e-9
+        assert s["duration_s"] <= 150.0 * (1 - 0.2) + 1e-9  # the default 20 % reserve stays unused
         assert np.allclose(s["legs"][0].points_m[0], [-40, 0, 0]) and np.allclose(s["legs"][-1].points_m[-1], [-40, 0, 0])
     assert len(many.legs) == len(vps) + 1  # contract legs: the sortie changes pass through home
     assert many.total_s > one.total_s

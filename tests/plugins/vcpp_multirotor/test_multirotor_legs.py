@@ -56,13 +56,18 @@ def test_a_straight_leg_through_a_building_becomes_a_detour(street):
     assert travel.travel_s(np.array([0]), np.array([1]))[0] > travel.lower_bound_s(np.array([0]), np.array([1]))[0]
 
 
-def test_a_clear_leg_stays_straight_and_costs_its_lower_bound(street):
+def test_a_clear_leg_stays_straight_and_costs_its_flown_time(street):
     scene, vps = street
     p = platform(clearance_m=3.0, home_m=[-30.0, -30.0, 0.0])
     travel = p.travel_model(scene, vps, testing.context())
     assert len(travel.leg_points(0, 2)) == 2
     a, b = np.array([0, 2]), np.array([2, 0])
-    assert np.allclose(travel.travel_s(a, b), travel.lower_bound_s(a, b))
+    flown = travel.travel_s(a, b)
+    assert np.all(flown > travel.lower_bound_s(a, b))  # accelerating and stopping take time
+    k = travel.kinematics
+    straight = k.path_s(travel.leg_points(0, 2))
+    turn = k.turn_s(abs((travel.headings[2] - travel.headings[0] + 180) % 360 - 180))
+    assert np.allclose(flown, max(straight, turn))
 
 
 def test_travel_is_lazy_and_cached(street):

@@ -10,7 +10,7 @@ from vcpp.stages import StageBase
 from vcpp_mavlink.link import VehicleLink
 from vcpp_mavlink.source import load_source
 from vcpp_mavlink.transfer import Timing
-from vcpp_mavlink.uploader import fence_items, send_and_verify
+from vcpp_mavlink.uploader import check_autopilot, fence_items, send_and_verify
 
 
 class UploadCommand(StageBase):
@@ -35,6 +35,7 @@ class UploadCommand(StageBase):
         fence = None if args.no_fence or not source.fence_lat_lon else fence_items(source.fence_lat_lon)
         link = VehicleLink(args.connect, baud=args.baud, wait_s=args.wait_s)
         try:
+            dialect_note = check_autopilot(link, source.firmware)
             report = send_and_verify(link, source.mission, source.firmware, fence,
                                      Timing(timeout_s=args.timeout_s, retries=args.retries))
         finally:
@@ -42,6 +43,6 @@ class UploadCommand(StageBase):
         fence_text = f" and {report.fence_items} fence vertices" if report.fence_items else ""
         print(f"uploaded {report.mission_items} {source.firmware} mission items{fence_text} from {source.label} "
               f"to system {report.target[0]} component {report.target[1]}; read-back matches")
-        for note in report.notes:
+        for note in ((dialect_note,) if dialect_note else ()) + report.notes:
             print(f"  note: {note}")
         return 0

@@ -26,6 +26,16 @@ FRAME_MISSION = mav.MAV_FRAME_MISSION
 POSITION_FRAMES = (FRAME_GLOBAL, FRAME_RELATIVE_ALT, mav.MAV_FRAME_GLOBAL_INT,
                    mav.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT)
 
+POSITION_DO_COMMANDS = (mav.MAV_CMD_DO_SET_HOME, mav.MAV_CMD_DO_LAND_START, mav.MAV_CMD_DO_REPOSITION,
+                        mav.MAV_CMD_DO_SET_ROI_LOCATION, mav.MAV_CMD_DO_SET_ROI)
+
+
+def carries_position(command: int) -> bool:
+    """Does the command's x/y hold a latitude/longitude (NAV_*, fence and rally points, a few DO_*)?
+    ArduPilot reports every other command in frame 0 (GLOBAL) although x/y are plain params."""
+    return command < 100 or 5000 <= command < 5200 or command in POSITION_DO_COMMANDS
+
+
 MISSION = mav.MAV_MISSION_TYPE_MISSION
 FENCE = mav.MAV_MISSION_TYPE_FENCE
 RALLY = mav.MAV_MISSION_TYPE_RALLY
@@ -58,7 +68,7 @@ class MissionItem:
 
     @property
     def has_position(self) -> bool:
-        return self.frame in POSITION_FRAMES
+        return self.frame in POSITION_FRAMES and carries_position(self.command)
 
     @property
     def lat_deg(self) -> float:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+import io
 import time
 
 from pymavlink import mavutil
@@ -20,16 +22,21 @@ class LinkError(VcppError):
 
 
 class VehicleLink:
-    """``url`` is any pymavlink connection string (tcp:host:port, udpin:..., udpout:..., /dev/tty...)."""
+    """``url`` is any pymavlink connection string (tcp:host:port, udpin:..., udpout:..., /dev/tty...,
+    serial ports through pyserial). pymavlink's own console lines while connecting ('... sleeping'
+    between TCP retries) are kept off the console; a failure is one LinkError line."""
 
     def __init__(self, url: str, *, baud: int = 57600, wait_s: float = 10.0):
         self.url = url
+        chatter = io.StringIO()
         try:
-            self.conn = mavutil.mavlink_connection(url, baud=baud, source_system=GCS_SYSTEM,
-                                                   source_component=GCS_COMPONENT, autoreconnect=False)
+            with contextlib.redirect_stdout(chatter):
+                self.conn = mavutil.mavlink_connection(url, baud=baud, source_system=GCS_SYSTEM,
+                                                       source_component=GCS_COMPONENT, autoreconnect=False)
         except Exception as exc:  # pymavlink raises OSError, SerialException, ValueError...
             raise LinkError(f"cannot open {url}: {exc}") from None
         self._last_heartbeat = 0.0
+        self.autopilot = mav.MAV_AUTOPILOT_INVALID  # MAV_AUTOPILOT of the vehicle's heartbeat
         self.target_system, self.target_component = self._wait_autopilot(wait_s)
 
     @property
@@ -68,6 +75,7 @@ class VehicleLink:
             self.heartbeat(force=True)
             msg = self.conn.recv_match(type="HEARTBEAT", blocking=True, timeout=0.5)
             if msg is not None and msg.type != mav.MAV_TYPE_GCS and msg.autopilot != mav.MAV_AUTOPILOT_INVALID:
+                self.autopilot = int(msg.autopilot)
                 return msg.get_srcSystem(), msg.get_srcComponent()
         self.close()
         raise LinkError(f"no autopilot heartbeat on {self.url} within {wait_s:g} s")

@@ -11,7 +11,7 @@ from pymavlink.dialects.v20 import common as mav
 
 from vcpp.errors import InputFileError
 from vcpp_mavlink.dialects import FIRMWARE_ID
-from vcpp_mavlink.items import FRAME_RELATIVE_ALT, MissionItem, e7
+from vcpp_mavlink.items import FRAME_RELATIVE_ALT, MissionItem, carries_position, e7
 
 ALTITUDE_MODE_RELATIVE = 1
 FIRMWARE_NAME = {v: k for k, v in FIRMWARE_ID.items()}
@@ -75,24 +75,60 @@ def read_plan(path: Path) -> tuple[list[MissionItem], dict[str, Any]]:
         doc = json.loads(Path(path).read_text())
         mission = doc["mission"]
         raw_items = mission["items"]
+        if not isinstance(mission, dict):
+            raise TypeError("mission is not an object")
     except (OSError, ValueError, KeyError, TypeError) as exc:
         raise InputFileError(f"{path}: not a QGroundControl .plan file ({exc})") from None
-    out = []
-    for i, raw in enumerate(raw_items):
-        if raw.get("type") != "SimpleItem":
-            raise InputFileError(f"{path}: item {i + 1} is a {raw.get('type')!r}; only SimpleItems are supported")
-        p = [math.nan if v is None else float(v) for v in raw["params"]]
-        frame = int(raw["frame"])
-        positional = frame in (0, FRAME_RELATIVE_ALT, 5, 6, 10, 11)
-        x, y = (e7(p[4]), e7(p[5])) if positional else (int(round(p[4])), int(round(p[5])))
-        out.append(MissionItem(command=int(raw["command"]), frame=frame, param1=p[0], param2=p[1],
-                               param3=p[2], param4=p[3], x=x, y=y, z=p[6],
-                               autocontinue=int(bool(raw.get("autoContinue", True)))))
+    if not isinstance(raw_items, list):
+        raise InputFileError(f"{path}: mission.items is not a list")
+    out = [_item(path, i, raw) for i, raw in enumerate(raw_items)]
     return out, doc
 
 
-def plan_fence(doc: dict) -> list[tuple[float, float]] | None:
-    polygons = (doc.get("geoFence") or {}).get("polygons") or []
-    if not polygons:
-        return None
-    return [(float(a), float(b)) for a, b in polygons[0]["polygon"]]
+def _item(path: Path, i: int, raw: Any) -> MissionItem:
+    """One SimpleItem; anything malformed is one InputFileError naming the item and the field."""
+    where = f"{path}: item {i + 1}"
+    if not isinstance(raw, dict):
+        raise InputFileError(f"{where} is not a JSON object")
+    if raw.get("type") != "SimpleItem":
+        raise InputFileError(f"{where} is a {raw.get('type')!r}; only SimpleItems are supported")
+    params = raw.get("params")
+    if not isinstance(params, list) or len(params) != 7:
+        raise InputFileError(f"{where}: params must be a list of 7 numbers (null for unused), got {params!r}")
+    try:
+        p = [math.nan if v is None else _number(v) for v in params]
+        frame, command = _integer(raw.get("frame")), _integer(raw.get("command"))
+    except (TypeError, ValueError) as exc:
+        raise InputFileError(f"{where}: {exc}") from None
+    positional = frame in (0, FRAME_RELATIVE_ALT, 5, 6, 10, 11) and carries_position(command)
+    if positional and not all(math.isfinite(v) for v in p[4:7]):
+        raise InputFileError(f"{where}: latitude, longitude and altitude must be numbers, got {params[4:7]}")
+    x, y = (e7(p[4]), e7(p[5])) if positional else (int(round(_finite(p[4]))), int(round(_finite(p[5]))))
+    return MissionItem(command=command, frame=frame, param1=p[0], param2=p[1], param3=p[2], param4=p[3],
+                       x=x, y=y, z=p[6], autocontinue=int(bool(raw.get("autoContinue", True))))
+
+
+def _number(v: Any) -> float:
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise ValueError(f"param {v!r} is not a number")
+    return float(v)
+
+
+def _integer(v: Any) -> int:
+    if isinstance(v, bool) or not isinstance(v, int):
+        raise ValueError(f"frame and command must be integers, got {v!r}")
+    return v
+
+
+def _finite(v: float) -> float:
+    return 0.0 if math.isnan(v) else v
+
+
+def plan_fence(doc: dict, path: Path | str = ".plan") -> list[tuple[float, float]] | None:
+    try:
+        polygons = (doc.get("geoFence") or {}).get("polygons") or []
+        if not polygons:
+            return None
+        return [(_number(a), _number(b)) for a, b in polygons[0]["polygon"]]
+    except (AttributeError, KeyError, TypeError, ValueError) as exc:
+        raise InputFileError(f"{path}: geoFence.polygons[0] is not a list of [lat, lon] numbers ({exc})") from None

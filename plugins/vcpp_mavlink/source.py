@@ -8,8 +8,9 @@ from pathlib import Path
 
 from vcpp.errors import InputFileError, MissionError
 from vcpp_mavlink.dialects import with_home
-from vcpp_mavlink.items import MissionItem
+from vcpp_mavlink.items import FRAME_GLOBAL, MissionItem
 from vcpp_mavlink.qgc_plan import FIRMWARE_NAME, plan_fence, read_plan
+from vcpp_mavlink.wpl import read_wpl
 
 NAME = re.compile(r"^(?P<stem>.+)_(?P<fw>ardupilot|px4)(?:_sortie(?P<k>\d+))?\.plan$")
 
@@ -28,9 +29,11 @@ def load_source(path: Path, firmware: str | None, sortie: int) -> UploadSource:
         return from_plan_file(pick_plan_file(path, firmware, sortie))
     if path.suffix == ".plan":
         return from_plan_file(path)
+    if path.suffix == ".waypoints":
+        return from_wpl_file(path, firmware)
     if path.suffix == ".toml":
         return from_mission(path, firmware or "ardupilot", sortie)
-    raise InputFileError(f"{path}: expected a .plan file, a plan folder or a mission .toml")
+    raise InputFileError(f"{path}: expected a .plan or .waypoints file, a plan folder or a mission .toml")
 
 
 def pick_plan_file(folder: Path, firmware: str | None, sortie: int) -> Path:
@@ -56,10 +59,24 @@ def from_plan_file(path: Path) -> UploadSource:
         raise InputFileError(f"{path}: firmwareType {mission.get('firmwareType')} is neither ArduPilot (3) nor PX4 (12)")
     if firmware == "ardupilot":
         home = mission.get("plannedHomePosition")
-        if not home or len(home) != 3:
-            raise InputFileError(f"{path}: ArduPilot missions need plannedHomePosition [lat, lon, alt]")
+        if not isinstance(home, list) or len(home) != 3 or not all(
+                isinstance(v, (int, float)) and not isinstance(v, bool) for v in home):
+            raise InputFileError(f"{path}: ArduPilot missions need plannedHomePosition [lat, lon, alt], got {home!r}")
         items = with_home(items, _HomeOnly(tuple(float(v) for v in home)))
-    return UploadSource(label=str(path), firmware=firmware, mission=items, fence_lat_lon=plan_fence(doc))
+    return UploadSource(label=str(path), firmware=firmware, mission=items, fence_lat_lon=plan_fence(doc, path))
+
+
+def from_wpl_file(path: Path, firmware: str | None) -> UploadSource:
+    """A QGC WPL 110 file holds no dialect: ArduPilot's (home at seq 0, in frame 0) unless
+    ``--firmware px4``; uploaded as it is, item for item."""
+    items = read_wpl(path)
+    if not items:
+        raise InputFileError(f"{path}: no mission items")
+    fw = firmware or "ardupilot"
+    if fw == "ardupilot" and items[0].frame != FRAME_GLOBAL:
+        raise InputFileError(f"{path}: an ArduPilot .waypoints file starts with the home item (frame 0) at "
+                             f"seq 0, this one with frame {items[0].frame}; for PX4 add --firmware px4")
+    return UploadSource(label=str(path), firmware=fw, mission=items, fence_lat_lon=None)
 
 
 def from_mission(path: Path, firmware: str, sortie: int) -> UploadSource:

@@ -2,25 +2,31 @@
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 
 from pymavlink.dialects.v20 import common as mav
 
-from vcpp_mavlink.items import MISSION, POSITION_FRAMES, MissionItem, e7
+from vcpp_mavlink.items import MISSION, POSITION_FRAMES, MissionItem, carries_position, e7
 from vcpp_mavlink.link import LinkError, VehicleLink
 
 KIND = {mav.MAV_MISSION_TYPE_MISSION: "mission", mav.MAV_MISSION_TYPE_FENCE: "fence",
         mav.MAV_MISSION_TYPE_RALLY: "rally"}
 REQUESTS = ("MISSION_REQUEST_INT", "MISSION_REQUEST", "MISSION_ACK")
+BUSY = (mav.MAV_MISSION_NO_SPACE, mav.MAV_MISSION_DENIED)  # ArduPilot right after boot, or mid-transfer
 
 
 @dataclass(frozen=True, kw_only=True)
 class Timing:
     """Per-message timeout and how often a message is resent before giving up (the protocol's
-    defaults: 1.5 s for items, 5 retries)."""
+    defaults: 1.5 s for items, 5 retries); ``busy_s``: how long a vehicle that refuses the
+    transfer before any item (NO_SPACE while it boots, DENIED while busy) is asked again, with
+    the pause doubling from ``backoff_s``."""
 
     timeout_s: float = 1.5
     retries: int = 5
+    busy_s: float = 15.0
+    backoff_s: float = 0.25
 
 
 def result_name(code: int) -> str:
@@ -34,19 +40,31 @@ def upload(link: VehicleLink, items: list[MissionItem], mission_type: int = MISS
     naming the item and the reason (NACK code, timeout, protocol error). A transfer that stalls
     (the vehicle stopped requesting) is started again with a new MISSION_COUNT, up to ``restarts``
     times; a NACK is final. ``acked`` is False only when every item was requested and the final
-    ACK never arrived (the caller then relies on the read-back)."""
-    for attempt in range(restarts + 1):
+    ACK never arrived (the caller then relies on the read-back). A refusal before any item
+    (``BUSY``) is retried with backoff for ``timing.busy_s``; 'busy' counts those refusals."""
+    deadline, pause, busy, attempt = time.monotonic() + timing.busy_s, timing.backoff_s, 0, 0
+    while True:
         try:
             result = _upload_once(link, items, mission_type, timing)
-            return {**result, "restarts": attempt}
+            return {**result, "restarts": attempt, "busy": busy}
         except _Stalled as exc:
-            if attempt == restarts:
+            attempt += 1
+            if attempt > restarts:
                 raise LinkError(str(exc)) from None
-    raise AssertionError("unreachable")
+        except _Busy as exc:
+            busy += 1
+            if time.monotonic() + pause > deadline:
+                raise LinkError(f"{exc} (asked {busy} times over {timing.busy_s:g} s)") from None
+            link.receive((), pause)  # wait, keeping our heartbeat going
+            pause = min(2 * pause, 2.0)
 
 
 class _Stalled(Exception):
     """The vehicle stopped answering mid-transfer (retryable, unlike a NACK)."""
+
+
+class _Busy(Exception):
+    """The vehicle refused the transfer before any item with a transient reason (retryable)."""
 
 
 def _upload_once(link: VehicleLink, items: list[MissionItem], mission_type: int, timing: Timing) -> dict:
@@ -71,6 +89,8 @@ def _upload_once(link: VehicleLink, items: list[MissionItem], mission_type: int,
             continue
         misses = 0
         if msg.get_type() == "MISSION_ACK":
+            if msg.type in BUSY and last is None:
+                raise _Busy(f"{kind} upload refused before any item: {result_name(msg.type)}")
             if msg.type != mav.MAV_MISSION_ACCEPTED:
                 at = "before any item" if last is None else f"at item {last} ({items[last].name})"
                 raise LinkError(f"{kind} upload refused {at}: {result_name(msg.type)}")
@@ -138,7 +158,8 @@ def _send_item(link: VehicleLink, item: MissionItem, seq: int, mission_type: int
 def _from_message(msg) -> MissionItem:
     x, y = msg.x, msg.y
     if msg.get_type() == "MISSION_ITEM":  # the float form: degrees in x/y for position frames
-        x, y = (e7(x), e7(y)) if msg.frame in POSITION_FRAMES else (int(round(x)), int(round(y)))
+        positional = msg.frame in POSITION_FRAMES and carries_position(msg.command)
+        x, y = (e7(x), e7(y)) if positional else (int(round(x)), int(round(y)))
     return MissionItem(command=msg.command, frame=msg.frame, param1=msg.param1, param2=msg.param2,
                        param3=msg.param3, param4=msg.param4, x=int(x), y=int(y), z=float(msg.z),
                        autocontinue=msg.autocontinue, mission_type=getattr(msg, "mission_type", MISSION),

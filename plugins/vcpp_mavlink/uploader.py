@@ -4,7 +4,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from pymavlink.dialects.v20 import common as mav
+
+from vcpp.errors import VcppError
 from vcpp_mavlink import items as it
+from vcpp_mavlink.dialects import FIRMWARE_ID
 from vcpp_mavlink.items import MissionItem, e7
 from vcpp_mavlink.link import LinkError, VehicleLink
 from vcpp_mavlink.transfer import Timing, download, upload
@@ -17,6 +21,28 @@ class UploadReport:
     mission_items: int
     fence_items: int
     notes: tuple[str, ...] = field(default=())
+
+
+class WrongAutopilotError(VcppError):
+    """The mission's dialect is not the vehicle's autopilot (nothing was sent; exit code 2)."""
+
+
+def check_autopilot(link: VehicleLink, firmware: str) -> str | None:
+    """Refuse a mission written for the other autopilot than the one the heartbeat names: PX4 and
+    ArduPilot read the same items differently (ArduPilot's seq 0 is home, PX4's a take-off).
+    Another autopilot (e.g. MAV_AUTOPILOT_GENERIC) is not refused; the returned note says so."""
+    entry = mav.enums["MAV_AUTOPILOT"].get(link.autopilot)
+    name = entry.name if entry else f"autopilot {link.autopilot}"
+    if link.autopilot == FIRMWARE_ID[firmware]:
+        return None
+    if link.autopilot in FIRMWARE_ID.values():
+        raise WrongAutopilotError(f"the mission is written for {firmware} but system {link.target_system} is "
+                                  f"{name}; export it with firmware = \"{_firmware_of(link.autopilot)}\"")
+    return f"the vehicle's heartbeat names {name}, not {firmware}: the dialect could not be checked"
+
+
+def _firmware_of(autopilot: int) -> str:
+    return next(k for k, v in FIRMWARE_ID.items() if v == autopilot)
 
 
 def fence_items(polygon_lat_lon: list[tuple[float, float]]) -> list[MissionItem]:
@@ -37,6 +63,8 @@ def send_and_verify(link: VehicleLink, mission: list[MissionItem], firmware: str
         result = upload(link, items, mission_type, timing)
         if not result["acked"]:
             notes.append(f"{kind}: the final MISSION_ACK was lost; the read-back decides")
+        if result.get("busy"):
+            notes.append(f"{kind}: the vehicle was busy {result['busy']} time(s) before accepting the transfer")
         if result["resends"] or result["restarts"]:
             notes.append(f"{kind}: {result['resends']} message(s) resent after timeouts, "
                          f"{result['restarts']} transfer restart(s)")

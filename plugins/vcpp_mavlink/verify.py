@@ -1,6 +1,15 @@
-"""Read-back comparison within what each autopilot's mission storage keeps."""
+"""Read-back comparison within what each autopilot's mission storage keeps.
+
+ArduPilot (measured on Copter 4.7 SITL, and AP_Mission's storage format): commands without a
+position (DO_*, CONDITION_*, RTL) come back in frame 0 (MAV_FRAME_GLOBAL); NAV_WAYPOINT's param2
+(acceptance radius) and the params listed in ``ARDUPILOT_DROPS`` come back 0; altitudes are kept
+in whole centimetres, truncated (``int32(float32(z) * 100)``: 4.43 m comes back 4.42 m), params
+as float32. PX4 keeps what it was sent (float32). Anything else is a
+difference and is reported by item, field and both values."""
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -8,7 +17,7 @@ from vcpp_mavlink import items as it
 from vcpp_mavlink.items import MissionItem, same_float
 
 RELATIVE_FRAMES = {it.FRAME_RELATIVE_ALT, 6}  # GLOBAL_RELATIVE_ALT and its _INT alias
-ALT_TOL_M = 0.01  # ArduPilot keeps altitudes in centimetres
+ALT_TOL_M = 1e-4
 # Params ArduPilot Copter does not keep for these commands (read back as 0 or repacked).
 ARDUPILOT_DROPS = {
     it.NAV_WAYPOINT: (2, 3, 4), it.NAV_TAKEOFF: (1, 2, 3, 4), it.NAV_RTL: (1, 2, 3, 4),
@@ -34,8 +43,8 @@ def _item_diff(seq: int, a: MissionItem, b: MissionItem, firmware: str) -> list[
     if a.command != b.command:
         return [f"{label}: command {b.command} came back"]
     out = []
-    if a.frame != b.frame and not {a.frame, b.frame} <= RELATIVE_FRAMES:
-        out.append(f"{label}: frame {a.frame} != {b.frame}")
+    if not _same_frame(a, b, firmware):
+        out.append(f"{label}: frame {a.frame} sent, {b.frame} came back")
     drops = ARDUPILOT_DROPS.get(a.command, ()) if firmware == "ardupilot" else ()
     tol = 0.5 if firmware == "ardupilot" else 0.0
     for k, (pa, pb) in enumerate(zip(a.params, b.params), start=1):
@@ -43,12 +52,26 @@ def _item_diff(seq: int, a: MissionItem, b: MissionItem, firmware: str) -> list[
             continue
         pa32, pb32 = float(np.float32(pa)), float(np.float32(pb))
         if not same_float(pa32, pb32, tol + 1e-6 * abs(pa32)):
-            out.append(f"{label}: param{k} {pa:g} != {pb:g}")
+            out.append(f"{label}: param{k} {pa:g} sent, {pb:g} came back")
     if not _same_position(a, b):
-        out.append(f"{label}: x/y {a.x},{a.y} != {b.x},{b.y}")
-    if not same_float(a.z, b.z, ALT_TOL_M if a.has_position else 1e-6 * max(1.0, abs(a.z))):
-        out.append(f"{label}: z {a.z:g} != {b.z:g}")
+        out.append(f"{label}: x/y {a.x},{a.y} sent, {b.x},{b.y} came back")
+    tol = ALT_TOL_M if a.has_position else 1e-6 * max(1.0, abs(a.z))
+    if not (same_float(a.z, b.z, tol) or same_float(stored_z(a, firmware), b.z, tol)):
+        out.append(f"{label}: z {a.z:g} sent, {b.z:g} came back")
     return out
+
+
+def stored_z(item: MissionItem, firmware: str) -> float:
+    """The altitude the autopilot keeps for ``item`` (ArduPilot: truncated centimetres)."""
+    if firmware != "ardupilot" or not item.has_position or math.isnan(item.z):
+        return item.z
+    return math.trunc(float(np.float32(item.z) * np.float32(100.0))) / 100.0
+
+
+def _same_frame(a: MissionItem, b: MissionItem, firmware: str) -> bool:
+    if a.frame == b.frame or {a.frame, b.frame} <= RELATIVE_FRAMES:
+        return True
+    return firmware == "ardupilot" and not a.has_position and b.frame == it.FRAME_GLOBAL
 
 
 def _same_position(a: MissionItem, b: MissionItem) -> bool:

@@ -6,7 +6,7 @@ import math
 from pathlib import Path
 
 from vcpp.errors import InputFileError
-from vcpp_mavlink.items import POSITION_FRAMES, MissionItem, e7
+from vcpp_mavlink.items import POSITION_FRAMES, MissionItem, carries_position, e7
 
 HEADER = "QGC WPL 110"
 
@@ -42,12 +42,16 @@ def read_wpl(path: Path) -> list[MissionItem]:
         if not line.strip():
             continue
         f = line.split("\t")
-        if len(f) != 12 or int(f[0]) != len(out):
-            raise InputFileError(f"{path}: line {n} is not item {len(out)} with 12 tab-separated fields")
-        frame, command = int(f[2]), int(f[3])
-        p = [float(v) for v in f[4:8]]
-        lat, lon = float(f[8]), float(f[9])
-        x, y = (e7(lat), e7(lon)) if frame in POSITION_FRAMES else (int(round(lat)), int(round(lon)))
+        try:
+            if len(f) != 12 or int(f[0]) != len(out):
+                raise ValueError
+            frame, command, autocontinue = int(f[2]), int(f[3]), int(f[11])
+            p = [float(v) for v in f[4:8]]
+            lat, lon, z = float(f[8]), float(f[9]), float(f[10])
+            x, y = (e7(lat), e7(lon)) if frame in POSITION_FRAMES and carries_position(command) else (int(round(lat)), int(round(lon)))
+        except (ValueError, OverflowError):
+            raise InputFileError(f"{path}: line {n} is not item {len(out)} with 12 tab-separated numeric fields "
+                                 "(seq, current, frame, command, 4 params, lat, lon, alt, autocontinue)") from None
         out.append(MissionItem(command=command, frame=frame, param1=p[0], param2=p[1], param3=p[2],
-                               param4=p[3], x=x, y=y, z=float(f[10]), autocontinue=int(f[11])))
+                               param4=p[3], x=x, y=y, z=z, autocontinue=autocontinue))
     return out

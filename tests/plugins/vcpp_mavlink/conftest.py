@@ -172,22 +172,49 @@ def box_plan(tmp_path_factory):
     return plan_box(tmp_path_factory.mktemp("box"))
 
 
-class ScriptedVehicle:
-    """A pymavlink peer acting like an older ArduPilot: it asks for items with the float-era
-    MISSION_REQUEST, answers downloads with MISSION_ITEM (degrees as floats), replaces item 0 with
-    its own home and keeps altitudes in centimetres. ``nack_at`` refuses that item with ``nack``."""
+ARDUPILOT_PARAMS = {"FENCE_ENABLE": 0.0, "FENCE_TYPE": 7.0, "FENCE_ALT_MAX": 100.0, "FENCE_ACTION": 1.0,
+                    "CAM1_TYPE": 0.0, "MNT1_TYPE": 0.0, "RTL_ALT": 1500.0, "WPNAV_SPEED": 1000.0}
+"""ArduPilot Copter 4.7 SITL's defaults for the parameters the upload reads (measured)."""
 
-    def __init__(self, nack_at: int | None = None, nack: int = 0, lifetime_s: float = 30.0):
+
+class ScriptedVehicle:
+    """A pymavlink peer acting like ArduPilot Copter where it differs from the protocol's letter
+    (each measured on the 4.7 SITL): it refuses uploads with MAV_MISSION_NO_SPACE for ``busy_s``
+    after the first message, asks for items with the float-era MISSION_REQUEST, stores commands
+    without a position in frame 0, drops NAV_WAYPOINT's param2, truncates altitudes to whole
+    centimetres, replaces item 0 with its own home; ``float_readback`` answers downloads with
+    MISSION_ITEM (degrees as floats, older firmware). It serves ``params`` (ArduPilot defaults).
+    ``nack_at`` refuses that item with ``nack``."""
+
+    def __init__(self, nack_at: int | None = None, nack: int = 0, lifetime_s: float = 30.0, busy_s: float = 1.0,
+                 float_readback: bool = True, autopilot: int | None = None):
         from pymavlink import mavutil
+        from pymavlink.dialects.v20 import common as mav
 
         self.port = free_udp_port()
         self.conn = mavutil.mavlink_connection(f"udpin:127.0.0.1:{self.port}", source_system=1, source_component=1)
         self.nack_at, self.nack = nack_at, nack
+        self.busy_s, self.float_readback = busy_s, float_readback
+        self.autopilot = mav.MAV_AUTOPILOT_ARDUPILOTMEGA if autopilot is None else autopilot
+        self.params = dict(ARDUPILOT_PARAMS)
         self.stored, self.incoming, self.expected = [], [], 0
+        self.refusals, self.first_contact = 0, None
         self._stop = threading.Event()
         self._deadline = time.monotonic() + lifetime_s
         self.thread = threading.Thread(target=self._run, daemon=True)
         self.thread.start()
+
+    def _store(self, msg):
+        """The item as ArduPilot's mission storage gives it back."""
+        from types import SimpleNamespace
+
+        positional = msg.frame in (0, 3, 5, 6, 10, 11)
+        z = int(float(np.float32(msg.z) * np.float32(100.0))) / 100.0 if positional else msg.z
+        return SimpleNamespace(seq=msg.seq, frame=msg.frame if positional else 0, command=msg.command,
+                               autocontinue=msg.autocontinue, param1=msg.param1,
+                               param2=0.0 if msg.command == 16 else msg.param2, param3=msg.param3,
+                               param4=msg.param4, x=msg.x, y=msg.y, z=z, mission_type=getattr(msg, 'mission_type', 0),
+                               positional=positional)
 
     def _run(self):
         from pymavlink.dialects.v20 import common as mav
@@ -195,36 +222,54 @@ class ScriptedVehicle:
         m, last_hb = self.conn.mav, 0.0
         while not self._stop.is_set() and time.monotonic() < self._deadline:
             if time.monotonic() - last_hb > 0.5:
-                m.heartbeat_send(mav.MAV_TYPE_QUADROTOR, mav.MAV_AUTOPILOT_ARDUPILOTMEGA, 0, 0, 0)
+                m.heartbeat_send(mav.MAV_TYPE_QUADROTOR, self.autopilot, 0, 0, 0)
                 last_hb = time.monotonic()
             msg = self.conn.recv_match(blocking=True, timeout=0.05)
             if msg is None:
                 continue
+            if self.first_contact is None:
+                self.first_contact = time.monotonic()
             t = msg.get_type()
             if t == "MISSION_COUNT":
+                if time.monotonic() - self.first_contact < self.busy_s:
+                    self.refusals += 1
+                    m.mission_ack_send(255, 190, mav.MAV_MISSION_NO_SPACE, getattr(msg, 'mission_type', 0))
+                    continue
                 self.expected, self.incoming = msg.count, []
-                m.mission_request_send(255, 190, 0, msg.mission_type)
+                m.mission_request_send(255, 190, 0, getattr(msg, 'mission_type', 0))
             elif t == "MISSION_ITEM_INT" and msg.seq == len(self.incoming):
                 if msg.seq == self.nack_at:
-                    m.mission_ack_send(255, 190, self.nack, msg.mission_type)
+                    m.mission_ack_send(255, 190, self.nack, getattr(msg, 'mission_type', 0))
                     continue
-                self.incoming.append(msg)
+                self.incoming.append(self._store(msg))
                 if len(self.incoming) < self.expected:
-                    m.mission_request_send(255, 190, len(self.incoming), msg.mission_type)
+                    m.mission_request_send(255, 190, len(self.incoming), getattr(msg, 'mission_type', 0))
                 else:
                     self.stored = list(self.incoming)
-                    m.mission_ack_send(255, 190, mav.MAV_MISSION_ACCEPTED, msg.mission_type)
+                    m.mission_ack_send(255, 190, mav.MAV_MISSION_ACCEPTED, getattr(msg, 'mission_type', 0))
             elif t == "MISSION_REQUEST_LIST":
-                m.mission_count_send(255, 190, len(self.stored), msg.mission_type)
+                m.mission_count_send(255, 190, len(self.stored), getattr(msg, 'mission_type', 0))
             elif t in ("MISSION_REQUEST_INT", "MISSION_REQUEST") and msg.seq < len(self.stored):
-                s = self.stored[msg.seq]
-                x, y, z = s.x / 1e7, s.y / 1e7, round(s.z, 2)
-                if msg.seq == 0:
-                    z = 431.27  # the vehicle's own home altitude
-                if s.frame == 2:
-                    x, y = float(s.x), float(s.y)
-                m.mission_item_send(255, 190, s.seq, s.frame, s.command, 0, s.autocontinue, s.param1, s.param2,
-                                    s.param3, s.param4, x, y, z, s.mission_type)
+                self._send_item(m, self.stored[msg.seq])
+            elif t == "PARAM_REQUEST_READ":
+                name = msg.param_id.rstrip("\x00") if isinstance(msg.param_id, str) else msg.param_id.decode().rstrip("\x00")
+                if name in self.params:
+                    m.param_value_send(name.encode(), self.params[name], mav.MAV_PARAM_TYPE_REAL32, len(self.params), 0)
+            elif t == "PARAM_SET":
+                name = msg.param_id.rstrip("\x00") if isinstance(msg.param_id, str) else msg.param_id.decode().rstrip("\x00")
+                if name in self.params:
+                    self.params[name] = float(msg.param_value)
+                    m.param_value_send(name.encode(), self.params[name], mav.MAV_PARAM_TYPE_REAL32, len(self.params), 0)
+
+    def _send_item(self, m, s):
+        z = 431.27 if s.seq == 0 else s.z  # the vehicle's own home altitude
+        if not self.float_readback:
+            m.mission_item_int_send(255, 190, s.seq, s.frame, s.command, 0, s.autocontinue, s.param1, s.param2,
+                                    s.param3, s.param4, s.x, s.y, z, s.mission_type)
+            return
+        x, y = (s.x / 1e7, s.y / 1e7) if s.positional else (float(s.x), float(s.y))
+        m.mission_item_send(255, 190, s.seq, s.frame, s.command, 0, s.autocontinue, s.param1, s.param2,
+                            s.param3, s.param4, x, y, z, s.mission_type)
 
     def close(self):
         self._stop.set()

@@ -36,7 +36,7 @@ def test_village_missions_split_into_sorties_inside_the_geofence(tmp_path, capsy
     assert main(["plan", str(MISSIONS / "31_village_sorties_geofence.toml"), "-o", str(out), "--quiet"]) == 0
     summary = json.loads((out / "mission_px4_summary.json").read_text())
     k = summary["batteries"]
-    assert k >= 2 and all(s["time_s"] <= 90.0 for s in summary["sorties"])
+    assert k >= 2 and all(s["time_s"] <= 150.0 * 0.8 for s in summary["sorties"])  # 20 % reserve
     for fw in ("ardupilot", "px4"):
         for i in range(1, k + 1):
             doc = json.loads((out / f"mission_{fw}_sortie{i}.plan").read_text())

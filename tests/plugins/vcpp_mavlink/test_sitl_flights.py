@@ -1,0 +1,55 @@
+"""Missions 30, 31 (every sortie) and 32 flown in AUTO by a real ArduPilot Copter (SITL, 127.0.0.1):
+uploaded with `vcpp upload`, every navigation item executed, landed and disarmed, flown time
+within 15 % of the plan's prediction, the flown track clear of the scene, each sortie in budget."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from vcpp.cli import main
+from vcpp_mavlink.flown import fly_plan_folder
+from vcpp_mavlink.sitl import sitl_dir
+
+ROOT = Path(__file__).resolve().parents[3]
+MISSIONS = {"30": "30_helsinki_building_uav_missions.toml", "31": "31_village_sorties_geofence.toml",
+            "32": "32_street_detours_rkga_sctsp.toml"}
+SPEEDUP = 10.0
+
+
+@pytest.fixture(scope="module")
+def flights(tmp_path_factory):
+    directory = sitl_dir(ROOT)
+    if not (directory / "arducopter").is_file():
+        pytest.fail(f"no ArduPilot SITL binary at {directory} (set VCPP_SITL_DIR)")
+    out = {}
+    for key, name in MISSIONS.items():
+        folder = tmp_path_factory.mktemp(f"m{key}")
+        assert main(["plan", str(ROOT / "missions" / name), "-o", str(folder), "--quiet"]) == 0
+        run = tmp_path_factory.mktemp(f"sitl{key}")  # the SITL's working files; nothing in shared/
+        out[key] = (folder, fly_plan_folder(folder, directory, run, SPEEDUP))
+    return out
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("key", sorted(MISSIONS))
+def test_every_sortie_flies_as_planned_on_ardupilot(flights, key):
+    folder, rows = flights[key]
+    extras = json.loads((folder / "plan.json").read_text())["route"]["extras"]
+    assert len(rows) == len(extras["sorties"])
+    for r in rows:
+        assert "read-back matches" in r["upload"]
+        assert r["missed"] == [], f"sortie {r['sortie']}: navigation items never current nor reached"
+        assert r["landed_disarmed"]
+        assert abs(r["flown_s"] - r["planned_s"]) <= 0.15 * r["planned_s"], (r["flown_s"], r["planned_s"])
+        assert r["flown_min_clearance_m"] >= r["clearance_m"], r["flown_min_clearance_m"]
+        if extras.get("battery_s"):
+            assert r["flown_s"] <= extras["battery_s"]
+            assert r["planned_s"] <= extras["battery_s"] * (1 - extras["battery_reserve"]) + 0.1
+
+
+@pytest.mark.slow
+def test_mission_31_needs_several_batteries(flights):
+    assert len(flights["31"][1]) >= 2

@@ -1,0 +1,46 @@
+"""Fly planned UAV missions in ArduPilot Copter SITL; raw records of planned vs flown time and clearance.
+
+    python tools/bench_uav_sitl.py OUT.json PLAN_DIR [PLAN_DIR ...] [--speedup 10]
+
+For each plan folder (a `vcpp plan` output with ArduPilot .plan files and a mission summary) and
+each of its sorties: start ../shared/sitl/arducopter at the plan's home, `vcpp upload` the sortie,
+fly it in AUTO from the ground, and record the armed time, the executed items and the flown
+track (GLOBAL_POSITION_INT) with its exact clearance to the scene. One SITL per home."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from vcpp_mavlink.flown import fly_plan_folder  # noqa: E402
+from vcpp_mavlink.sitl import sitl_dir  # noqa: E402
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("out", type=Path)
+    ap.add_argument("plans", type=Path, nargs="+")
+    ap.add_argument("--speedup", type=float, default=10.0)
+    args = ap.parse_args(argv)
+    records = []
+    for folder in args.plans:
+        with tempfile.TemporaryDirectory(prefix="vcpp_sitl_") as run:
+            t0 = time.monotonic()
+            rows = fly_plan_folder(folder, sitl_dir(Path(__file__).resolve().parents[1]), Path(run), args.speedup)
+            for r in rows:
+                r["wall_s"] = round(time.monotonic() - t0, 1)
+                records.append(r)
+                print(json.dumps({k: v for k, v in r.items() if k != "track"}))
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(json.dumps({"speedup": args.speedup, "records": records}, indent=1) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

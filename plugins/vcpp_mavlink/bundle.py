@@ -54,12 +54,17 @@ class FlightBundle:
     limits: SafetyLimits
     frame: LocalFrame
     options: FlightOptions
+    plan_extras: dict
 
     def name(self, sortie: Sortie, ext: str) -> str:
         fleet = len({s.vehicle for s in self.sorties}) > 1
         own = [s for s in self.sorties if s.vehicle == sortie.vehicle]
         suffix = (f"_vehicle{sortie.vehicle}" if fleet else "") + ("" if len(own) == 1 else f"_sortie{sortie.number}")
         return f"{self.options.stem}_{self.options.firmware}{suffix}.{ext}"
+
+    def ceiling_m(self) -> float | None:
+        """The plan's max_altitude_m (above the ground at home), the fence's ceiling."""
+        return float(self.limits.max_altitude_m) if np.isfinite(self.limits.max_altitude_m) else None
 
     def fence_lat_lon(self) -> list[tuple[float, float]] | None:
         if self.limits.geofence_m is None:
@@ -85,7 +90,8 @@ def flight_bundle(plan: Plan, o: FlightOptions) -> FlightBundle:
     )
     items = [sortie_items(s, settings) for s in sorties]
     return FlightBundle(sorties=sorties, items=items, settings=settings,
-                        safety=check_sorties(plan, sorties, limits), limits=limits, frame=frame, options=o)
+                        safety=check_sorties(plan, sorties, limits), limits=limits, frame=frame, options=o,
+                        plan_extras={k: plan.route.extras.get(k) for k in ("battery_s", "battery_reserve")})
 
 
 def _pick(value, plan: Plan, key: str, default: float) -> float:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 from typing import ClassVar
 
@@ -11,6 +12,7 @@ from vcpp_mavlink.link import VehicleLink
 from vcpp_mavlink.source import load_source
 from vcpp_mavlink.transfer import Timing
 from vcpp_mavlink.uploader import check_autopilot, fence_items, send_and_verify
+from vcpp_mavlink.vehicle_setup import fence_ceiling_m, prepare_vehicle
 
 
 class UploadCommand(StageBase):
@@ -29,6 +31,9 @@ class UploadCommand(StageBase):
         parser.add_argument("--retries", type=int, default=5, help="resends per message before giving up")
         parser.add_argument("--wait-s", type=float, default=10.0, help="how long to wait for the vehicle's heartbeat")
         parser.add_argument("--no-fence", action="store_true", help="do not upload the geofence")
+        parser.add_argument("--set-fence-params", action="store_true",
+                            help="ArduPilot: enable the uploaded fence (FENCE_ENABLE=1, FENCE_TYPE with polygon and "
+                                 "ceiling, FENCE_ALT_MAX = the plan's max_altitude_m); without it a warning lists them")
 
     def run(self, args: argparse.Namespace) -> int:
         source = load_source(args.source, args.firmware, args.sortie)
@@ -38,6 +43,10 @@ class UploadCommand(StageBase):
             dialect_note = check_autopilot(link, source.firmware)
             report = send_and_verify(link, source.mission, source.firmware, fence,
                                      Timing(timeout_s=args.timeout_s, retries=args.retries))
+            setup = []
+            if source.firmware == "ardupilot":
+                ceiling = fence_ceiling_m(source.mission, source.max_altitude_m)
+                setup = prepare_vehicle(link, source.mission, bool(fence), ceiling, args.set_fence_params)
         finally:
             link.close()
         fence_text = f" and {report.fence_items} fence vertices" if report.fence_items else ""
@@ -45,4 +54,6 @@ class UploadCommand(StageBase):
               f"to system {report.target[0]} component {report.target[1]}; read-back matches")
         for note in ((dialect_note,) if dialect_note else ()) + report.notes:
             print(f"  note: {note}")
+        for line in setup:
+            print(line, file=sys.stderr if line.startswith("WARNING") else sys.stdout)
         return 0

@@ -15,6 +15,7 @@ from vcpp_mavlink.items import MissionItem, e7
 Firmware = Literal["ardupilot", "px4"]
 FIRMWARE_ID = {"ardupilot": mav.MAV_AUTOPILOT_ARDUPILOTMEGA, "px4": mav.MAV_AUTOPILOT_PX4}
 SPEED_GROUND = 1.0
+CORNER_HOLD_S = 1.0  # the platform's hold at a corner that must not be cut (ArduPilot: whole seconds)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -44,7 +45,7 @@ def sortie_items(sortie: Sortie, s: ItemSettings) -> list[MissionItem]:
     photo = 0
     for step in sortie.steps:
         if step.shot is None:
-            out.append(_waypoint(step, 0.0, s))
+            out.append(_waypoint(step, CORNER_HOLD_S if step.stop else 0.0, s))
             continue
         photo += 1
         out.extend(_shot_items(step, photo, s))

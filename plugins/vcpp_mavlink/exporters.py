@@ -35,7 +35,7 @@ class QgcPlanExporter(_FlightExporter):
         for s, items in zip(bundle.sorties, bundle.items):
             doc = qgc_plan.plan_document(items, firmware=bundle.settings.firmware, home=s.home_lat_lon_alt,
                                          cruise_speed_m_s=bundle.settings.cruise_speed_m_s,
-                                         fence_lat_lon=bundle.fence_lat_lon())
+                                         fence_lat_lon=bundle.fence_lat_lon(), max_altitude_m=bundle.ceiling_m())
             paths.append(qgc_plan.write_plan(out_dir / bundle.name(s, "plan"), doc))
         return paths
 
@@ -79,8 +79,10 @@ class SummaryExporter(_FlightExporter):
     name: ClassVar[str] = "mission-summary"
 
     def write(self, bundle, out_dir):
+        extras = bundle.plan_extras
         doc = summary.summary_document(bundle.sorties, bundle.items, bundle.settings.firmware,
-                                       bundle.safety, bundle.limits.clearance_m)
+                                       bundle.safety, bundle.limits.clearance_m,
+                                       battery_s=extras.get("battery_s"), battery_reserve=extras.get("battery_reserve"))
         stem = f"{bundle.options.stem}_{bundle.options.firmware}_summary"
         json_path, text_path = out_dir / f"{stem}.json", out_dir / f"{stem}.txt"
         mapfiles.write_json(json_path, doc)

@@ -80,7 +80,8 @@ def flight_record(plan_path: Path, log: FlightLog, record, planned: dict, cleara
     local = frame.to_local(track[:, 0], track[:, 1], track[:, 2] + home[2]) if len(track) else np.zeros((0, 3))
     res = path_clearance(record.scene.solids, local, clearance_m)
     return {
-        "plan": str(plan_path.name), "folder": str(plan_path.parent), "sortie": planned["sortie"],
+        "mission": record.raw.get("mission_file"), "plan": str(plan_path.name), "folder": str(plan_path.parent),
+        "sortie": planned["sortie"],
         "planned_s": planned["time_s"], "flown_s": round(log.flown_s, 2),
         "planned_min_clearance_m": planned["min_clearance_m"],
         "planned_allowance_min_clearance_m": planned.get("min_clearance_with_allowance_m"),

@@ -13,11 +13,12 @@ from vcpp_mavlink.flight import Sortie
 
 
 def geojson_document(sorties: list[Sortie], frame: LocalFrame, fence_m: np.ndarray | None) -> dict:
-    """FeatureCollection: one LineString per sortie ([lon, lat, alt rel. home]), a Point per shot."""
+    """FeatureCollection: one LineString per sortie ([lon, lat, alt rel. home]), a Point per shot;
+    ``altitude_frame`` states it (GeoJSON itself has none)."""
     features = []
     for s in sorties:
         geo = frame.to_geodetic(s.path_m)
-        home_alt = s.home_lat_lon_alt[2]
+        home_alt = s.home_frame_alt_m
         line = [[round(g[1], 9), round(g[0], 9), round(g[2] - home_alt, 3)] for g in geo]
         features.append({"type": "Feature", "geometry": {"type": "LineString", "coordinates": line},
                          "properties": {"kind": "path", "vehicle": s.vehicle, "sortie": s.number, "length_m": round(s.length_m, 2),
@@ -35,7 +36,8 @@ def geojson_document(sorties: list[Sortie], frame: LocalFrame, fence_m: np.ndarr
         coords.append(coords[0])
         features.append({"type": "Feature", "geometry": {"type": "Polygon", "coordinates": [coords]},
                          "properties": {"kind": "geofence"}})
-    return {"type": "FeatureCollection", "features": features}
+    return {"type": "FeatureCollection", "altitude_frame": "metres above home (the ground at take-off)",
+            "features": features}
 
 
 def kml_text(sorties: list[Sortie], frame: LocalFrame, name: str) -> str:
@@ -44,7 +46,7 @@ def kml_text(sorties: list[Sortie], frame: LocalFrame, name: str) -> str:
              f"<Document><name>{escape(name)}</name>"]
     for s in sorties:
         geo = frame.to_geodetic(s.path_m)
-        home_alt = s.home_lat_lon_alt[2]
+        home_alt = s.home_frame_alt_m
         coords = " ".join(f"{g[1]:.9f},{g[0]:.9f},{g[2] - home_alt:.3f}" for g in geo)
         who = f"vehicle {s.vehicle} " if len({x.vehicle for x in sorties}) > 1 else ""
         parts.append(f"<Placemark><name>{who}sortie {s.number}</name><LineString><altitudeMode>relativeToGround"

@@ -14,12 +14,18 @@ from vcpp_mavlink.dialects import FIRMWARE_ID
 from vcpp_mavlink.items import FRAME_RELATIVE_ALT, MissionItem, carries_position, e7
 
 ALTITUDE_MODE_RELATIVE = 1
+ALTITUDE_FRAMES = {"plannedHomePosition": "metres above mean sea level (AMSL, EGM96 geoid)",
+                   "items": "metres above home (MAV_FRAME_GLOBAL_RELATIVE_ALT, frame 3)",
+                   "max_altitude_m": "metres above the ground at home"}
 FIRMWARE_NAME = {v: k for k, v in FIRMWARE_ID.items()}
 
 
 def plan_document(items: list[MissionItem], *, firmware: str, home: tuple[float, float, float],
-                  cruise_speed_m_s: float, fence_lat_lon: list[tuple[float, float]] | None = None) -> dict:
-    """The .plan JSON object for mission ``items`` (no home item: QGC keeps home apart)."""
+                  cruise_speed_m_s: float, fence_lat_lon: list[tuple[float, float]] | None = None,
+                  max_altitude_m: float | None = None) -> dict:
+    """The .plan JSON object for mission ``items`` (no home item: QGC keeps home apart). The
+    ``vcpp`` table (ignored by QGroundControl) states each altitude's frame and the ceiling that
+    `vcpp upload --set-fence-params` makes FENCE_ALT_MAX."""
     fence = []
     if fence_lat_lon:
         fence = [{"inclusion": True, "polygon": [[lat, lon] for lat, lon in fence_lat_lon], "version": 1}]
@@ -38,6 +44,7 @@ def plan_document(items: list[MissionItem], *, firmware: str, home: tuple[float,
         },
         "geoFence": {"version": 2, "circles": [], "polygons": fence},
         "rallyPoints": {"version": 2, "points": []},
+        "vcpp": {"altitude_frames": ALTITUDE_FRAMES, "max_altitude_m": max_altitude_m},
     }
 
 

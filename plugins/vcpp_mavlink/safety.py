@@ -16,6 +16,7 @@ from vcpp_mavlink.flight import Sortie, extras_value, plan_sorties
 @dataclass(frozen=True, kw_only=True)
 class SafetyLimits:
     clearance_m: float
+    position_error_m: float = 0.0  # tracking allowance on every segment (the platform's)
     min_altitude_m: float = 0.0
     max_altitude_m: float = float("inf")
     geofence_m: np.ndarray | None = None  # (k, 2) local polygon
@@ -23,9 +24,15 @@ class SafetyLimits:
 
 @dataclass(frozen=True)
 class SafetyReport:
+    """``min_clearance_m``: of the planned path; ``*_allowance_*``: that distance less each
+    segment's tracking allowance (position error + corner cut), which must keep the clearance."""
+
     min_clearance_m: float
     problems: tuple[str, ...] = field(default=())
     per_sortie_min_m: tuple[float, ...] = ()
+    min_with_allowance_m: float = float("inf")
+    per_sortie_with_allowance_m: tuple[float, ...] = ()
+    max_allowance_m: float = 0.0
 
     @property
     def ok(self) -> bool:
@@ -39,23 +46,31 @@ def plan_limits(plan: Plan, clearance_m: float | None = None) -> SafetyLimits:
         raise UnsafePlanError("the route states no clearance_m: set clearance_m on the exporter")
     fence = extras_value(plan, "geofence_m", None)
     return SafetyLimits(clearance_m=float(clearance),
+                        position_error_m=float(extras_value(plan, "position_error_m", 0.0)),
                         min_altitude_m=float(extras_value(plan, "min_altitude_m", 0.0)),
                         max_altitude_m=float(extras_value(plan, "max_altitude_m", float("inf"))),
                         geofence_m=None if fence is None else np.asarray(fence, float))
 
 
 def check_sorties(plan: Plan, sorties: list[Sortie], limits: SafetyLimits) -> SafetyReport:
-    """Every segment of every sortie's flown path keeps the clearance from targets and obstacles;
-    every point but home is within the altitude band; every point is inside the geofence."""
-    problems, mins = [], []
+    """Every segment of every sortie's flown path keeps the clearance from targets and obstacles
+    plus its tracking allowance (the position error, and at a corner flown through the corner's
+    cut); every point but home is within the altitude band; every point is inside the geofence."""
+    problems, mins, margins, allowances = [], [], [], [0.0]
     ground = plan.scene.ground_z_m if plan.scene.ground_z_m is not None else float(plan.route.home_m[2])
     for s in sorties:
-        res = path_clearance(plan.scene.solids, s.path_m, limits.clearance_m)
+        cut = s.corner_cut_m if s.corner_cut_m is not None else np.zeros(len(s.path_m))
+        allowance = limits.position_error_m + np.maximum(cut[:-1], cut[1:])
+        res = path_clearance(plan.scene.solids, s.path_m, limits.clearance_m + float(allowance.max(initial=0.0)))
         mins.append(res.min_m)
-        for i in res.failing[:3]:
+        margin = res.distances_m - allowance
+        margins.append(float(margin.min(initial=np.inf)))
+        allowances.append(float(allowance.max(initial=0.0)))
+        for i in np.flatnonzero(margin < limits.clearance_m - 1e-6)[:3]:
             p = s.path_m[i]
             problems.append(f"sortie {s.number} segment {i} (from e={p[0]:.2f} n={p[1]:.2f} u={p[2]:.2f} m) "
-                            f"passes {res.distances_m[i]:.2f} m from a surface; the clearance is {limits.clearance_m:g} m")
+                            f"passes {res.distances_m[i]:.2f} m from a surface; the clearance is {limits.clearance_m:g} m "
+                            f"plus a tracking allowance of {allowance[i]:.2f} m")
         inner = s.path_m[1:-1]
         height = inner[:, 2] - ground
         for i in np.flatnonzero((height < limits.min_altitude_m - 1e-6) | (height > limits.max_altitude_m + 1e-6))[:3]:
@@ -68,7 +83,8 @@ def check_sorties(plan: Plan, sorties: list[Sortie], limits: SafetyLimits) -> Sa
                 problems.append(f"sortie {s.number} point {i} (e={s.path_m[i, 0]:.2f} n={s.path_m[i, 1]:.2f}) "
                                 "is outside the geofence")
     return SafetyReport(min_clearance_m=min(mins) if mins else float("inf"), problems=tuple(problems),
-                        per_sortie_min_m=tuple(mins))
+                        per_sortie_min_m=tuple(mins), min_with_allowance_m=min(margins) if margins else float("inf"),
+                        per_sortie_with_allowance_m=tuple(margins), max_allowance_m=max(allowances))
 
 
 def safe_sorties(plan: Plan, clearance_m: float | None = None) -> list[Sortie]:

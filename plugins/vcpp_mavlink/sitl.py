@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import signal
+import socket
 import subprocess
 import time
 from dataclasses import dataclass, field
@@ -59,9 +60,24 @@ class Sitl:
         os.kill(self.pid, signal.SIGKILL)
 
 
+def free_instance(first: int = 0, count: int = 30) -> int:
+    """An instance number whose TCP ports (5760 + 10 i .. 5763 + 10 i) nothing listens on."""
+    for i in range(first, first + count):
+        try:
+            for port in range(5760 + 10 * i, 5764 + 10 * i):
+                with socket.socket() as s:
+                    s.bind(("127.0.0.1", port))
+            return i
+        except OSError:
+            continue
+    raise LinkError(f"no free SITL instance among {first}..{first + count - 1}")
+
+
 def start_sitl(directory: Path, home: tuple[float, float, float, float], run_dir: Path,
-               speedup: float = 10.0, instance: int = 0) -> Sitl:
-    """``home`` = (lat, lon, alt AMSL m, heading deg). The vehicle boots on the first connection."""
+               speedup: float = 10.0, instance: int | None = None) -> Sitl:
+    """``home`` = (lat, lon, alt AMSL m, heading deg). The vehicle boots on the first connection.
+    ``instance`` None: the first one with free ports (tests and benchmarks may run at once)."""
+    instance = free_instance() if instance is None else instance
     loc = ",".join(f"{v:.8f}" for v in home)
     out = subprocess.run([str(Path(directory) / "start.sh"), loc, f"{speedup:g}", str(instance)],
                          env={**os.environ, "SITL_RUN_DIR": str(run_dir)}, capture_output=True,

@@ -21,6 +21,7 @@ class UploadSource:
     firmware: str
     mission: list[MissionItem]  # as the vehicle stores it (ArduPilot: home at item 0)
     fence_lat_lon: list[tuple[float, float]] | None
+    max_altitude_m: float | None = None  # the plan's ceiling above home, when the source states it
 
 
 def load_source(path: Path, firmware: str | None, sortie: int) -> UploadSource:
@@ -63,7 +64,9 @@ def from_plan_file(path: Path) -> UploadSource:
                 isinstance(v, (int, float)) and not isinstance(v, bool) for v in home):
             raise InputFileError(f"{path}: ArduPilot missions need plannedHomePosition [lat, lon, alt], got {home!r}")
         items = with_home(items, _HomeOnly(tuple(float(v) for v in home)))
-    return UploadSource(label=str(path), firmware=firmware, mission=items, fence_lat_lon=plan_fence(doc, path))
+    ceiling = (doc.get("vcpp") or {}).get("max_altitude_m") if isinstance(doc.get("vcpp"), dict) else None
+    return UploadSource(label=str(path), firmware=firmware, mission=items, fence_lat_lon=plan_fence(doc, path),
+                        max_altitude_m=float(ceiling) if isinstance(ceiling, (int, float)) else None)
 
 
 def from_wpl_file(path: Path, firmware: str | None) -> UploadSource:
@@ -93,7 +96,7 @@ def from_mission(path: Path, firmware: str, sortie: int) -> UploadSource:
     s, items = bundle.sorties[sortie - 1], bundle.items[sortie - 1]
     items = with_home(items, s) if firmware == "ardupilot" else items
     return UploadSource(label=f"{path} (sortie {sortie})", firmware=firmware, mission=items,
-                        fence_lat_lon=bundle.fence_lat_lon())
+                        fence_lat_lon=bundle.fence_lat_lon(), max_altitude_m=bundle.ceiling_m())
 
 
 @dataclass(frozen=True)

@@ -74,7 +74,7 @@ class Airspace:
             step = o.roadmap_step_m or default_step_m(o.clearance_m, bounds)
             self._planner = LegPlanner(self.collider, self.speeds, ground_z_m=self.ground_z_m,
                                        min_altitude_m=o.min_altitude_m, max_altitude_m=o.max_altitude_m,
-                                       bounds_m=bounds, step_m=step, fence=self.fence)
+                                       bounds_m=bounds, step_m=step, fence=self.fence, kinematics=self.kinematics)
         return self._planner
 
 

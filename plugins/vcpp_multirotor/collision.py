@@ -42,18 +42,19 @@ class SceneCollider:
         obj = fcl.CollisionObject(fcl.Sphere(radius), fcl.Transform(np.asarray(p, float)))
         return fcl.collide(obj, self._scene, self._request, fcl.CollisionResult()) == 0
 
-    def segment_clear(self, a: np.ndarray, b: np.ndarray) -> bool:
+    def segment_clear(self, a: np.ndarray, b: np.ndarray, radius_m: float | None = None) -> bool:
+        radius = self.radius_m if radius_m is None else float(radius_m)
         a, b = np.asarray(a, float), np.asarray(b, float)
         length = float(np.linalg.norm(b - a))
         if length < 1e-9:
-            return self.point_clear(a)
-        if self._empty or self.radius_m <= 0:
+            return self.point_clear(a, radius)
+        if self._empty or radius <= 0:
             return True
         self.checks += 1
         self.segment_checks += 1
         rot = _rotation_z_to((b - a) / length)
         tf = fcl.Transform(rot, (a + b) / 2.0)
-        obj = fcl.CollisionObject(fcl.Capsule(self.radius_m, length), tf)
+        obj = fcl.CollisionObject(fcl.Capsule(radius, length), tf)
         return fcl.collide(obj, self._scene, self._request, fcl.CollisionResult()) == 0
 
     def points_clear(self, points: np.ndarray) -> np.ndarray:

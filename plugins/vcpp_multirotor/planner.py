@@ -10,19 +10,26 @@ from shapely.prepared import prep
 
 from vcpp_multirotor.collision import SceneCollider
 from vcpp_multirotor.roadmap import Lattice, Roadmap
-from vcpp_multirotor.timing import Speeds
+from vcpp_multirotor.timing import Kinematics, Speeds
 
 MARGIN = 1.001  # plan slightly wider than the clearance so the exact checker never sees rounding
 MAX_CELLS = 4_000_000
 
 
 class LegPlanner:
-    """Connects free points inside the flight volume (altitude band above the ground, geofence)."""
+    """Connects free points inside the flight volume (altitude band above the ground, geofence).
+    With ``kinematics``, a detour's corners are flown through, cutting them by
+    ``Kinematics.corner_cut_m``: both segments at a corner must then keep the clearance plus that
+    cut, else the leg is planned again on a roadmap widened by the largest cut."""
 
     def __init__(self, collider: SceneCollider, speeds: Speeds, *, ground_z_m: float,
                  min_altitude_m: float, max_altitude_m: float, bounds_m: np.ndarray,
-                 step_m: float, fence: shapely.Polygon | None = None):
+                 step_m: float, fence: shapely.Polygon | None = None, kinematics: Kinematics | None = None):
         self.collider = collider
+        self.kinematics = kinematics
+        self._wide: LegPlanner | None = None
+        self._args = dict(speeds=speeds, ground_z_m=ground_z_m, min_altitude_m=min_altitude_m,
+                          max_altitude_m=max_altitude_m, bounds_m=bounds_m, step_m=step_m, fence=fence)
         self.z_lo = ground_z_m + min_altitude_m
         self.z_hi = ground_z_m + max_altitude_m
         self.fence = fence
@@ -52,7 +59,28 @@ class LegPlanner:
         return self.collider.segment_clear(p, q)
 
     def connect(self, p: np.ndarray, q: np.ndarray) -> np.ndarray | None:
-        return self.roadmap.path(np.asarray(p, float), np.asarray(q, float))
+        path = self.roadmap.path(np.asarray(p, float), np.asarray(q, float))
+        if path is None or len(path) <= 2 or self.kinematics is None or self.corners_clear(path):
+            return path
+        wide = self._widened().roadmap.path(np.asarray(p, float), np.asarray(q, float))
+        return wide if wide is not None and self.corners_clear(wide) else path
+
+    def corners_clear(self, path: np.ndarray) -> bool:
+        """Both segments at each interior corner keep the clearance plus the corner's cut."""
+        k = self.kinematics
+        return all(self.corner_clear(path, i, k.corner_cut_m(path[i - 1], path[i], path[i + 1]))
+                   for i in range(1, len(path) - 1))
+
+    def corner_clear(self, path: np.ndarray, i: int, cut_m: float) -> bool:
+        r = self.collider.radius_m + cut_m
+        return self.collider.segment_clear(path[i - 1], path[i], r) and self.collider.segment_clear(path[i], path[i + 1], r)
+
+    def _widened(self) -> "LegPlanner":
+        if self._wide is None:
+            c = self.collider
+            wide = SceneCollider(c.mesh, c.radius_m + self.kinematics.corner_cut_bound_m(), parts=c.parts)
+            self._wide = LegPlanner(wide, **self._args)
+        return self._wide
 
     def _lattice(self, bounds_m: np.ndarray, step_m: float) -> Lattice:
         lo, hi = np.array(bounds_m[0], float), np.array(bounds_m[1], float)

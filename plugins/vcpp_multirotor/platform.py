@@ -62,6 +62,8 @@ class MultirotorPlatform(StageBase):
             path = np.concatenate([[HOME], visit, [HOME]])
             sortie_legs = tuple(_leg(travel, int(a), int(b)) for a, b in zip(path[:-1], path[1:]))
             parts.append({"visits": (start, stop), "legs": sortie_legs,
+                          "corner_cuts_m": tuple(travel.corner_cuts_m(int(a), int(b)) for a, b in zip(path[:-1], path[1:])),
+                          "corner_stops": tuple(travel.corner_stops(int(a), int(b)) for a, b in zip(path[:-1], path[1:])),
                           "duration_s": sum(l.duration_s for l in sortie_legs) + travel.inspection_s * len(visit)})
             if legs:  # last -> home and home -> next first make one contract leg through home
                 back = legs.pop()

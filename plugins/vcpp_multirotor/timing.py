@@ -39,6 +39,11 @@ class Speeds:
         return np.asarray(yaw_change_deg, float) / self.yaw_rate_deg_s
 
 
+CORNER_HOLD_S = 1.0
+"""Hold at a detour corner that may not be cut: ArduPilot stops at a waypoint only with a hold,
+and keeps holds in whole seconds."""
+
+
 @dataclass(frozen=True, kw_only=True)
 class Kinematics:
     """How the autopilot flies a mission (defaults: ArduPilot Copter 4.7's parameters, read from
@@ -63,8 +68,12 @@ class Kinematics:
     land_detect_s: float = 1.0
     wind_m_s: float = 0.0
 
-    def path_s(self, points: np.ndarray) -> float:
-        """Time from rest at points[0] to rest at points[-1] through the points between."""
+    def path_s(self, points: np.ndarray, stops: np.ndarray | None = None) -> float:
+        """Time from rest at points[0] to rest at points[-1] through the points between; a point
+        flagged in ``stops`` (per point) is a stop with a hold of ``CORNER_HOLD_S``."""
+        if stops is not None and np.any(stops[1:-1]):
+            cut = [0] + [i for i in range(1, len(points) - 1) if stops[i]] + [len(points) - 1]
+            return sum(self.path_s(points[i:j + 1]) for i, j in zip(cut[:-1], cut[1:])) + CORNER_HOLD_S * (len(cut) - 2)
         p = np.asarray(points, float).reshape(-1, 3)
         d = np.diff(p, axis=0)
         lengths = np.linalg.norm(d, axis=1)
@@ -78,6 +87,30 @@ class Kinematics:
             total += t - min(prev_brake, ramp)
             prev_brake = ramp
         return total + self.stop_s
+
+    def corner_cut_m(self, before: np.ndarray, corner: np.ndarray, after: np.ndarray) -> float:
+        """How far the flown track may leave the polyline at a pass-through corner: the autopilot
+        starts the next segment while braking on this one, so for the overlap (the shorter of the
+        two ramps, R) the track is the sum of both motions; half-way through it has cut
+        ``s * sin(turn)`` (s = distance braked in the last R/2; turns past 90 deg count as 90).
+        Against ArduPilot SITL (missions 30-32, turns of 30-70 deg) this is 0.6-1.3x the measured
+        cut; ``position_error_m`` is added on top (BENCHMARKS.md)."""
+        u, w = np.asarray(corner, float) - before, np.asarray(after, float) - corner
+        lu, lw = float(np.linalg.norm(u)), float(np.linalg.norm(w))
+        if lu < 1e-9 or lw < 1e-9:
+            return 0.0
+        turn = math.acos(max(-1.0, min(1.0, float(u @ w) / (lu * lw))))
+        ramp = min(rest_to_rest_s(lu, *self._limits(u / lu), self.jerk_m_s3)[1],
+                   rest_to_rest_s(lw, *self._limits(w / lw), self.jerk_m_s3)[1])
+        a, j, half = min(self._limits(u / lu)[1], self._limits(w / lw)[1]), self.jerk_m_s3, ramp / 2.0
+        t1 = min(half, a / j)
+        braked = j * t1 ** 3 / 6.0 + (j * t1 * t1 / 2.0) * (half - t1) + a * (half - t1) ** 2 / 2.0
+        return braked * math.sin(min(turn, math.pi / 2.0))
+
+    def corner_cut_bound_m(self) -> float:
+        """The largest ``corner_cut_m`` of any corner: a right angle between two long segments."""
+        far = 10.0 * self.speeds.cruise_m_s ** 2
+        return self.corner_cut_m(np.array([-far, 0.0, 0.0]), np.zeros(3), np.array([0.0, far, 0.0]))
 
     def turn_s(self, yaw_change_deg: float) -> float:
         """A heading change at the mission's yaw rate, with the yaw acceleration limit."""

@@ -37,6 +37,7 @@ class MultirotorTravel:
         self.kinematics = kinematics
         self.planner = planner
         self._paths: dict[tuple[int, int], np.ndarray | None] = {}
+        self._cuts: dict[tuple[int, int], tuple[tuple, tuple]] = {}
         self.exact_calls = 0
 
     def lower_bound_s(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -63,8 +64,9 @@ class MultirotorTravel:
         if k is None:
             return float(max(self.speeds.polyline_s(path), float(self._turn_s(np.array(a), np.array(b)))))
         up = float(self.takeoff_m[2] - self.home_m[2])
-        core = path[(1 if a == HOME else 0):len(path) - (1 if b == HOME else 0)]
-        t = k.path_s(core) if len(core) > 1 else 0.0
+        lo, hi = (1 if a == HOME else 0), len(path) - (1 if b == HOME else 0)
+        core = path[lo:hi]
+        t = k.path_s(core, np.asarray(self.corner_stops(a, b))[lo:hi]) if len(core) > 1 else 0.0
         ha, hb = self.headings[a], self.headings[b]
         if not (np.isnan(ha) or np.isnan(hb)):
             t = max(t, k.turn_s(abs((hb - ha + 180.0) % 360.0 - 180.0)))
@@ -87,6 +89,28 @@ class MultirotorTravel:
         if b == HOME:
             core = np.vstack([core, self.home_m])
         return core
+
+    def corner_cuts_m(self, a: int, b: int) -> tuple[float, ...]:
+        """Per point of ``leg_points(a, b)``: how far the flown track may cut it (0 at stops: the
+        leg's ends, the take-off point, the point above home and corners that must not be cut)."""
+        key = (a, b)
+        if key not in self._cuts:
+            path = self.require_leg(a, b)
+            cuts, stops = np.zeros(len(path)), np.zeros(len(path), bool)
+            lo, hi = (2 if a == HOME else 1), len(path) - (2 if b == HOME else 1)
+            if self.kinematics is not None:
+                for i in range(lo, hi):
+                    cuts[i] = self.kinematics.corner_cut_m(path[i - 1], path[i], path[i + 1])
+                    if not self.planner.corner_clear(path, i, cuts[i]):
+                        cuts[i], stops[i] = 0.0, True
+            self._cuts[key] = (tuple(float(c) for c in cuts), tuple(bool(s) for s in stops))
+        return self._cuts[key][0]
+
+    def corner_stops(self, a: int, b: int) -> tuple[bool, ...]:
+        """Per point of ``leg_points(a, b)``: a detour corner the vehicle must stop at, because
+        cutting it would come closer than the clearance (flown with a hold, CORNER_HOLD_S)."""
+        self.corner_cuts_m(a, b)
+        return self._cuts[(a, b)][1]
 
     def require_leg(self, a: int, b: int) -> np.ndarray:
         path = self.leg_points(a, b)

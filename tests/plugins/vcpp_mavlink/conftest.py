@@ -126,6 +126,7 @@ seed = 3
 lat_deg = 47.3977
 lon_deg = 8.5456
 alt_m = 488.0
+alt_ref = "amsl"
 [target]
 name = "box"
 size_m = [10.0, 12.0, 8.0]
@@ -282,5 +283,5 @@ def peers():
     """The helpers above, for test modules (conftest is not importable under importlib mode)."""
     from types import SimpleNamespace
 
-    return SimpleNamespace(LossyRelay=LossyRelay, ScriptedVehicle=ScriptedVehicle, plan_box=plan_box,
+    return SimpleNamespace(LossyRelay=LossyRelay, ScriptedVehicle=ScriptedVehicle, plan_box=plan_box, BOX_MISSION=BOX_MISSION,
                            free_udp_port=free_udp_port)

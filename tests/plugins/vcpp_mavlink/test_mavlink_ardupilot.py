@@ -133,3 +133,65 @@ def test_nothing_listening_is_one_line_without_library_noise(files, capsys):
     rc = main(["upload", str(files / "mission_px4.plan"), "--connect", "tcp:127.0.0.1:9"])
     out, err = capsys.readouterr()
     assert rc == 1 and out == "" and "sleeping" not in err and len(err.strip().splitlines()) == 1
+
+
+@pytest.fixture(scope="module")
+def fenced(tmp_path_factory, peers):
+    out = tmp_path_factory.mktemp("fenced")
+    plan = peers.plan_box(out, 'geofence_m = [[-40.0, -40.0], [40.0, -40.0], [40.0, 40.0], [-40.0, 40.0]]\n'
+                               'max_altitude_m = 35.0')
+    cls = load_plugins().exporters.get("qgc-plan")
+    cls(cls.Options(firmware="ardupilot")).export(plan, out)
+    return out / "mission_ardupilot.plan"
+
+
+def test_an_unenforced_fence_and_missing_camera_are_loud_warnings(fenced, peers, capsys):
+    vehicle = peers.ScriptedVehicle(busy_s=0.0)
+    try:
+        assert upload(fenced, vehicle) == 0
+    finally:
+        vehicle.close()
+    err = capsys.readouterr().err
+    assert "WARNING: the geofence is uploaded but not enforced; set FENCE_ALT_MAX=35 FENCE_ENABLE=1" in err
+    assert "CAM1_TYPE = 0" in err and "MNT1_TYPE = 0" in err
+    assert vehicle.params["FENCE_ENABLE"] == 0.0 and vehicle.params["FENCE_ALT_MAX"] == 100.0  # untouched
+
+
+def test_with_consent_the_fence_is_enabled_at_the_missions_ceiling(fenced, peers, capsys):
+    vehicle = peers.ScriptedVehicle(busy_s=0.0)
+    vehicle.params.update(CAM1_TYPE=1.0, MNT1_TYPE=1.0)
+    try:
+        assert upload(fenced, vehicle, "--set-fence-params") == 0
+    finally:
+        vehicle.close()
+    out, err = capsys.readouterr()
+    assert "WARNING" not in err and "set FENCE_ALT_MAX=35, FENCE_ENABLE=1" in out
+    assert vehicle.params["FENCE_ENABLE"] == 1.0 and vehicle.params["FENCE_ALT_MAX"] == 35.0
+
+
+def test_the_plan_states_every_altitudes_frame(fenced):
+    doc = json.loads(fenced.read_text())
+    frames = doc["vcpp"]["altitude_frames"]
+    assert "AMSL" in frames["plannedHomePosition"] and "above home" in frames["items"]
+    assert doc["vcpp"]["max_altitude_m"] == 35.0
+
+
+def test_an_ellipsoid_height_is_not_written_as_amsl_without_a_geoid(tmp_path, peers):
+    from vcpp.errors import StageError
+    from vcpp.model.mission import load_mission
+    from vcpp.pipeline import run
+
+    path = tmp_path / "ellipsoid.toml"
+    path.write_text(peers.BOX_MISSION.format(platform_extra="").replace('alt_ref = "amsl"', 'alt_ref = "ellipsoid"'))
+    plan = run(load_mission(path))
+    cls = load_plugins().exporters.get("qgc-plan")
+    from pyproj.transformer import TransformerGroup
+
+    if TransformerGroup("EPSG:4979", "EPSG:4326+5773").best_available:  # a geoid grid is installed
+        cls(cls.Options(firmware="ardupilot")).export(plan, tmp_path)
+        home = json.loads((tmp_path / "mission_ardupilot.plan").read_text())["mission"]["plannedHomePosition"]
+        assert abs(home[2] - 488.0) > 1.0
+    else:
+        with pytest.raises(StageError, match="EGM96 geoid grid"):
+            cls(cls.Options(firmware="ardupilot")).export(plan, tmp_path)
+        assert not list(tmp_path.glob("*.plan"))

@@ -37,17 +37,19 @@ def flights(tmp_path_factory):
 @pytest.mark.parametrize("key", sorted(MISSIONS))
 def test_every_sortie_flies_as_planned_on_ardupilot(flights, key):
     folder, rows = flights[key]
-    extras = json.loads((folder / "plan.json").read_text())["route"]["extras"]
-    assert len(rows) == len(extras["sorties"])
+    platform = json.loads((folder / "plan.json").read_text())["stages"]["platform"]
+    summary = json.loads(next(folder.glob("*_summary.json")).read_text())
+    assert len(rows) == summary["batteries"]
     for r in rows:
         assert "read-back matches" in r["upload"]
         assert r["missed"] == [], f"sortie {r['sortie']}: navigation items never current nor reached"
         assert r["landed_disarmed"]
         assert abs(r["flown_s"] - r["planned_s"]) <= 0.15 * r["planned_s"], (r["flown_s"], r["planned_s"])
         assert r["flown_min_clearance_m"] >= r["clearance_m"], r["flown_min_clearance_m"]
-        if extras.get("battery_s"):
-            assert r["flown_s"] <= extras["battery_s"]
-            assert r["planned_s"] <= extras["battery_s"] * (1 - extras["battery_reserve"]) + 0.1
+        assert r["planned_allowance_min_clearance_m"] >= r["clearance_m"]  # the proof the exporter made
+        if platform.get("battery_s"):
+            assert r["flown_s"] <= platform["battery_s"]
+            assert r["planned_s"] <= platform["battery_s"] * (1 - platform["battery_reserve"]) + 0.1
 
 
 @pytest.mark.slow

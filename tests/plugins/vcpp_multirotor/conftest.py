@@ -9,6 +9,8 @@ seed = 2
 [origin]
 lat_deg = 60.17
 lon_deg = 24.94
+alt_m = 12.0
+alt_ref = "amsl"
 [target]
 name = "box"
 size_m = [10.0, 12.0, 8.0]

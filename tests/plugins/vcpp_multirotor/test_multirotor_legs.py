@@ -130,3 +130,32 @@ def test_deep_points_skip_edge_tests_without_changing_the_path(street):
         checks.append(planner.collider.segment_checks - before)
     assert np.allclose(paths[0], paths[1])
     assert checks[0] < checks[1]  # fewer capsule tests (each deep point costs one sphere test)
+
+
+def test_a_detours_corners_keep_the_clearance_plus_their_cut_or_are_stops(street):
+    from vcpp_mavlink.clearance import path_clearance
+
+    scene, vps = street
+    p = platform(clearance_m=3.0, home_m=[-30.0, -30.0, 0.0], min_altitude_m=2.0, max_altitude_m=60.0)
+    travel = p.travel_model(scene, vps, testing.context())
+    path = travel.leg_points(0, 1)
+    cuts, stops = np.array(travel.corner_cuts_m(0, 1)), np.array(travel.corner_stops(0, 1))
+    assert len(cuts) == len(path) and cuts[0] == cuts[-1] == 0.0 and not stops[0] and not stops[-1]
+    d = path_clearance(scene.solids, path, 3.0, search_m=50.0).distances_m
+    need = 3.0 + p.options.position_error_m + np.maximum(cuts[:-1], cuts[1:])
+    assert np.all(d >= need - 1e-6)  # every segment keeps clearance + position error + corner cut
+    for i in np.flatnonzero(~stops[1:-1]) + 1:  # a corner flown through is cut by a positive amount
+        assert 0 < cuts[i] <= travel.kinematics.corner_cut_bound_m()
+    k = travel.kinematics
+    assert travel.leg_s(0, 1) == pytest.approx(max(k.path_s(path, stops), k.turn_s(
+        abs((travel.headings[1] - travel.headings[0] + 180) % 360 - 180))))
+
+
+def test_a_corner_that_may_not_be_cut_is_a_stop_with_a_hold():
+    from vcpp_multirotor.timing import CORNER_HOLD_S, Kinematics
+
+    k = Kinematics(speeds=Speeds(cruise_m_s=5.0, climb_m_s=2.5, descent_m_s=1.5, yaw_rate_deg_s=45.0))
+    pts = np.array([[0, 0, 5], [20, 0, 5], [20, 20, 5]], float)
+    through, stopped = k.path_s(pts), k.path_s(pts, np.array([False, True, False]))
+    assert stopped == pytest.approx(2 * k.path_s(pts[:2]) + CORNER_HOLD_S) and stopped > through
+    assert k.corner_cut_m(*pts) > 0 and k.corner_cut_m(pts[0], pts[1], 2 * pts[1] - pts[0]) == 0.0

@@ -1,6 +1,7 @@
 """Fly planned UAV missions in ArduPilot Copter SITL; raw records of planned vs flown time and clearance.
 
     python tools/bench_uav_sitl.py OUT.json PLAN_DIR [PLAN_DIR ...] [--speedup 10]
+    python tools/bench_uav_sitl.py --table OUT.json        # the BENCHMARKS.md table from the records
 
 For each plan folder (a `vcpp plan` output with ArduPilot .plan files and a mission summary) and
 each of its sorties: start ../shared/sitl/arducopter at the plan's home, `vcpp upload` the sortie,
@@ -22,12 +23,32 @@ from vcpp_mavlink.flown import fly_plan_folder  # noqa: E402
 from vcpp_mavlink.sitl import sitl_dir  # noqa: E402
 
 
+def table(path: Path) -> str:
+    """Planned vs flown per sortie; gap = (flown - planned) / planned."""
+    doc = json.loads(path.read_text())
+    rows = ["| mission | sortie | planned time | flown (armed) time | gap | planned min clearance | "
+            "less tracking allowance | flown min clearance | required | nav items executed |",
+            "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in doc["records"]:
+        gap = (r["flown_s"] - r["planned_s"]) / r["planned_s"]
+        done = len(set(r["nav_items"]) & set(r["executed"]))
+        rows.append(f"| {Path(r['mission']).stem[:2]} | {r['sortie']} | {r['planned_s']:.1f} s | {r['flown_s']:.1f} s | "
+                    f"{100 * gap:+.1f} % | {r['planned_min_clearance_m']:.3f} m | "
+                    f"{r['planned_allowance_min_clearance_m']:.3f} m | {r['flown_min_clearance_m']:.3f} m | "
+                    f"{r['clearance_m']:g} m | {done}/{len(r['nav_items'])} |")
+    return "\n".join(rows)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("out", type=Path)
-    ap.add_argument("plans", type=Path, nargs="+")
+    ap.add_argument("plans", type=Path, nargs="*")
     ap.add_argument("--speedup", type=float, default=10.0)
+    ap.add_argument("--table", action="store_true", help="print the table of OUT.json and exit")
     args = ap.parse_args(argv)
+    if args.table:
+        print(table(args.out))
+        return 0
     records = []
     for folder in args.plans:
         with tempfile.TemporaryDirectory(prefix="vcpp_sitl_") as run:

@@ -33,7 +33,9 @@ def sortie_files(folder: Path) -> list[Path]:
 
 
 def fly_plan_folder(folder: Path, sitl_directory: Path, run_dir: Path, speedup: float = 10.0) -> list[dict]:
-    """One record per sortie (see ``flight_record``); one SITL at the plan's home for all sorties."""
+    """One record per sortie (see ``flight_record``); one SITL at the plan's home for all sorties.
+    Each sortie is uploaded with ``vcpp upload --set-fence-params`` (a plan's geofence is flown
+    enabled, its ceiling at the plan's max_altitude_m)."""
     from vcpp.cli import main as vcpp_main
 
     folder = Path(folder)
@@ -48,8 +50,8 @@ def fly_plan_folder(folder: Path, sitl_directory: Path, run_dir: Path, speedup: 
     try:
         for k, path in enumerate(files, start=1):
             out = io.StringIO()
-            with contextlib.redirect_stdout(out):
-                code = vcpp_main(["upload", str(path), "--connect", sitl.url, "--wait-s", "60"])
+            with contextlib.redirect_stdout(out), contextlib.redirect_stderr(out):
+                code = vcpp_main(["upload", str(path), "--connect", sitl.url, "--wait-s", "60", "--set-fence-params"])
             if code != 0:
                 raise LinkError(f"{path.name}: vcpp upload exited {code}: {out.getvalue().strip()}")
             log = _fly(sitl)

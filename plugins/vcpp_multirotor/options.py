@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from vcpp.options import Options
+from vcpp_multirotor.timing import ARDUCOPTER
 
 Pairs = tuple[tuple[float, float], ...]
 
@@ -54,19 +55,19 @@ class MultirotorOptions(Options):
     """share of battery_s a sortie keeps unused (its planned flown time is at most battery_s x (1 - reserve))"""
     roadmap_step_m: float | None = None
     """lattice spacing of the detour roadmap (default: max(clearance, scene extent / 40, 1 m))"""
-    accel_m_s2: float = 2.5
+    accel_m_s2: float = ARDUCOPTER["accel_m_s2"]
     """horizontal acceleration limit of the autopilot (ArduPilot WPNAV_ACCEL)"""
-    accel_z_m_s2: float = 1.0
+    accel_z_m_s2: float = ARDUCOPTER["accel_z_m_s2"]
     """vertical acceleration limit (ArduPilot WPNAV_ACCEL_Z)"""
-    jerk_m_s3: float = 1.0
+    jerk_m_s3: float = ARDUCOPTER["jerk_m_s3"]
     """jerk limit of the S-curves (ArduPilot WPNAV_JERK)"""
-    yaw_accel_deg_s2: float = 270.0
+    yaw_accel_deg_s2: float = ARDUCOPTER["yaw_accel_deg_s2"]
     """yaw acceleration limit (ArduPilot ATC_ACCEL_Y_MAX)"""
-    land_speed_m_s: float = 0.5
+    land_speed_m_s: float = ARDUCOPTER["land_speed_m_s"]
     """final descent speed below land_alt_low_m (ArduPilot LAND_SPEED)"""
-    land_alt_low_m: float = 10.0
+    land_alt_low_m: float = ARDUCOPTER["land_alt_low_m"]
     """height above home below which the landing slows to land_speed_m_s (ArduPilot LAND_ALT_LOW)"""
-    rtl_loiter_s: float = 5.0
+    rtl_loiter_s: float = ARDUCOPTER["rtl_loiter_s"]
     """hover above home before the landing (ArduPilot RTL_LOIT_TIME)"""
     wind_m_s: float = 0.0
     """steady head wind assumed on every leg (slows the horizontal speed; a time margin)"""

@@ -39,6 +39,11 @@ class Speeds:
         return np.asarray(yaw_change_deg, float) / self.yaw_rate_deg_s
 
 
+ARDUCOPTER = {"accel_m_s2": 2.5, "accel_z_m_s2": 1.0, "jerk_m_s3": 1.0, "yaw_accel_deg_s2": 270.0,
+              "land_speed_m_s": 0.5, "land_alt_low_m": 10.0, "rtl_loiter_s": 5.0}
+"""ArduPilot Copter 4.7's defaults (its SITL's parameters): WPNAV_ACCEL, WPNAV_ACCEL_Z, WPNAV_JERK,
+ATC_ACCEL_Y_MAX, LAND_SPEED, LAND_ALT_LOW, RTL_LOIT_TIME in metres, seconds and degrees."""
+
 CORNER_HOLD_S = 1.0
 """Hold at a detour corner that may not be cut: ArduPilot stops at a waypoint only with a hold,
 and keeps holds in whole seconds."""
@@ -57,13 +62,13 @@ class Kinematics:
     touching down to disarming; both calibrated on SITL flights (BENCHMARKS.md)."""
 
     speeds: Speeds
-    accel_m_s2: float = 2.5
-    accel_z_m_s2: float = 1.0
-    jerk_m_s3: float = 1.0
-    yaw_accel_deg_s2: float = 270.0
-    land_speed_m_s: float = 0.5
-    land_alt_low_m: float = 10.0
-    rtl_loiter_s: float = 5.0
+    accel_m_s2: float
+    accel_z_m_s2: float
+    jerk_m_s3: float
+    yaw_accel_deg_s2: float
+    land_speed_m_s: float
+    land_alt_low_m: float
+    rtl_loiter_s: float
     stop_s: float = 1.0
     land_detect_s: float = 1.0
     wind_m_s: float = 0.0

@@ -152,9 +152,9 @@ def test_a_detours_corners_keep_the_clearance_plus_their_cut_or_are_stops(street
 
 
 def test_a_corner_that_may_not_be_cut_is_a_stop_with_a_hold():
-    from vcpp_multirotor.timing import CORNER_HOLD_S, Kinematics
+    from vcpp_multirotor.timing import ARDUCOPTER, CORNER_HOLD_S, Kinematics
 
-    k = Kinematics(speeds=Speeds(cruise_m_s=5.0, climb_m_s=2.5, descent_m_s=1.5, yaw_rate_deg_s=45.0))
+    k = Kinematics(speeds=Speeds(cruise_m_s=5.0, climb_m_s=2.5, descent_m_s=1.5, yaw_rate_deg_s=45.0), **ARDUCOPTER)
     pts = np.array([[0, 0, 5], [20, 0, 5], [20, 20, 5]], float)
     through, stopped = k.path_s(pts), k.path_s(pts, np.array([False, True, False]))
     assert stopped == pytest.approx(2 * k.path_s(pts[:2]) + CORNER_HOLD_S) and stopped > through

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from ruckig import InputParameter, Result, Ruckig, Trajectory
 
-from vcpp_multirotor.timing import Kinematics, Speeds, rest_to_rest_s
+from vcpp_multirotor.timing import ARDUCOPTER, Kinematics, Speeds, rest_to_rest_s
 
 SPEEDS = Speeds(cruise_m_s=5.0, climb_m_s=2.5, descent_m_s=1.5, yaw_rate_deg_s=45.0)
 
@@ -30,7 +30,7 @@ def test_rest_to_rest_matches_ruckig(length_m, v, a, j):
 
 
 def test_a_straight_pass_through_costs_no_stop():
-    k = Kinematics(speeds=SPEEDS, stop_s=0.0)
+    k = Kinematics(speeds=SPEEDS, **ARDUCOPTER, stop_s=0.0)
     one = k.path_s(np.array([[0, 0, 10], [60, 0, 10]]))
     two = k.path_s(np.array([[0, 0, 10], [30, 0, 10], [60, 0, 10]]))
     stop = 2 * k.path_s(np.array([[0, 0, 10], [30, 0, 10]]))
@@ -38,16 +38,16 @@ def test_a_straight_pass_through_costs_no_stop():
 
 
 def test_vertical_moves_use_the_vertical_limits_and_wind_slows_horizontal_legs():
-    k = Kinematics(speeds=SPEEDS, stop_s=0.0)
+    k = Kinematics(speeds=SPEEDS, **ARDUCOPTER, stop_s=0.0)
     up = k.path_s(np.array([[0, 0, 0], [0, 0, 30]]))
     assert up == pytest.approx(rest_to_rest_s(30.0, 2.5, 1.0, 1.0)[0])
-    windy = Kinematics(speeds=SPEEDS, stop_s=0.0, wind_m_s=2.0)
+    windy = Kinematics(speeds=SPEEDS, **ARDUCOPTER, stop_s=0.0, wind_m_s=2.0)
     leg = np.array([[0, 0, 10], [100, 0, 10]])
     assert windy.path_s(leg) == pytest.approx(rest_to_rest_s(100.0, 3.0, 2.5, 1.0)[0])
 
 
 def test_landing_is_fast_down_to_land_alt_low_then_slow():
-    k = Kinematics(speeds=SPEEDS, land_detect_s=1.0, rtl_loiter_s=5.0)
+    k = Kinematics(speeds=SPEEDS, **ARDUCOPTER, land_detect_s=1.0)
     assert k.landing_s(5.0, rtl=False) == pytest.approx(5.0 / 0.5 + 1.0)
     assert k.landing_s(5.0) == pytest.approx(5.0 + 5.0 / 0.5 + 1.0)
     high = k.landing_s(30.0, rtl=False)
@@ -55,7 +55,7 @@ def test_landing_is_fast_down_to_land_alt_low_then_slow():
 
 
 def test_turns_follow_the_yaw_rate_and_acceleration():
-    k = Kinematics(speeds=SPEEDS)
+    k = Kinematics(speeds=SPEEDS, **ARDUCOPTER)
     assert k.turn_s(0.0) == 0.0
     assert k.turn_s(180.0) == pytest.approx(180.0 / 45.0 + 45.0 / 270.0)
     assert k.turn_s(1.0) == pytest.approx(2 * np.sqrt(1.0 / 270.0))

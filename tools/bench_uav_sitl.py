@@ -2,6 +2,7 @@
 
     python tools/bench_uav_sitl.py OUT.json PLAN_DIR [PLAN_DIR ...] [--speedup 10]
     python tools/bench_uav_sitl.py --table OUT.json        # the BENCHMARKS.md table from the records
+    python tools/bench_uav_sitl.py --corners OUT.json      # flown deviation at corners flown through
 
 For each plan folder (a `vcpp plan` output with ArduPilot .plan files and a mission summary) and
 each of its sorties: start ../shared/sitl/arducopter at the plan's home, `vcpp upload` the sortie,
@@ -39,15 +40,43 @@ def table(path: Path) -> str:
     return "\n".join(rows)
 
 
+def corners(path: Path, top: int = 3) -> str:
+    """Per sortie, the pass-through corners (modelled cut > 0) where the flown track strays farthest
+    from the planned path (max distance of the track points within 4 m of the corner), beside the
+    modelled cut and the allowance (cut + position error)."""
+    import numpy as np
+
+    lines = ["| mission | sortie | corner | turn | measured deviation | modelled cut | allowance |", "|---|---|---|---|---|---|---|"]
+    for r in json.loads(path.read_text())["records"]:
+        P, T, cut = np.array(r["planned_path_m"]), np.array(r["track"]), np.array(r["planned_corner_cut_m"])
+        a, d = P[:-1], np.diff(P, axis=0)
+        dist = np.full(len(T), np.inf)
+        for ai, di in zip(a, d):
+            t = np.clip(((T - ai) @ di) / max(di @ di, 1e-12), 0, 1)
+            dist = np.minimum(dist, np.linalg.norm(T - (ai + t[:, None] * di), axis=1))
+        rows = []
+        for k in np.flatnonzero(cut > 0):
+            u, w = P[k] - P[k - 1], P[k + 1] - P[k]
+            turn = np.degrees(np.arccos(np.clip(u @ w / (np.linalg.norm(u) * np.linalg.norm(w)), -1, 1)))
+            near = np.linalg.norm(T - P[k], axis=1) < 4.0
+            if near.any():
+                rows.append((float(dist[near].max()), k, turn, cut[k]))
+        for dev, k, turn, c in sorted(rows, reverse=True)[:top]:
+            lines.append(f"| {Path(r['mission']).stem[:2]} | {r['sortie']} | {k} | {turn:.0f} deg | {dev:.2f} m | "
+                         f"{c:.2f} m | {c + r['position_error_m']:.2f} m |")
+    return "\n".join(lines)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("out", type=Path)
     ap.add_argument("plans", type=Path, nargs="*")
     ap.add_argument("--speedup", type=float, default=10.0)
     ap.add_argument("--table", action="store_true", help="print the table of OUT.json and exit")
+    ap.add_argument("--corners", action="store_true", help="print the corner deviations of OUT.json and exit")
     args = ap.parse_args(argv)
-    if args.table:
-        print(table(args.out))
+    if args.table or args.corners:
+        print(table(args.out) if args.table else corners(args.out))
         return 0
     records = []
     for folder in args.plans:

@@ -93,6 +93,8 @@ def flight_record(plan_path: Path, log: FlightLog, record, planned: dict, cleara
         "landed_disarmed": bool(log.disarmed_s is not None and len(track) and track[-1, 2] < 0.5),
         "final_rel_alt_m": float(track[-1, 2]) if len(track) else None,
         "samples": len(track), "texts": log.texts[-20:], "upload": upload_output,
+        "position_error_m": (record.raw.get("stages") or {}).get("platform", {}).get("position_error_m"),
+        "planned_path_m": planned.get("path_m"), "planned_corner_cut_m": planned.get("corner_cut_m"),
         "track_time_s": [round(t - (log.armed_s or 0.0), 2) for t in log.time_s],
         "track": [[round(float(v), 3) for v in p] for p in local],
     }

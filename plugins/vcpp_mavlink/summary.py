@@ -16,7 +16,9 @@ def summary_document(sorties: list[Sortie], items: list[list[MissionItem]], firm
                      "waypoints": sum(1 for i in its if i.has_position),
                      "distance_m": round(s.length_m, 2), "time_s": round(s.duration_s, 1),
                      "min_clearance_m": round(lo, 3), "min_clearance_with_allowance_m": round(margin, 3),
-                     "path_m": [[round(float(v), 4) for v in p] for p in s.path_m]})
+                     "path_m": [[round(float(v), 4) for v in p] for p in s.path_m],
+                     "corner_cut_m": [round(float(c), 3) for c in (s.corner_cut_m if s.corner_cut_m is not None
+                                                                    else [0.0] * len(s.path_m))]})
     return {
         "firmware": firmware,
         "batteries": len(sorties),

@@ -98,8 +98,8 @@ class Kinematics:
         starts the next segment while braking on this one, so for the overlap (the shorter of the
         two ramps, R) the track is the sum of both motions; half-way through it has cut
         ``s * sin(turn)`` (s = distance braked in the last R/2; turns past 90 deg count as 90).
-        Against ArduPilot SITL (missions 30-32, turns of 30-70 deg) this is 0.6-1.3x the measured
-        cut; ``position_error_m`` is added on top (BENCHMARKS.md)."""
+        Against ArduPilot SITL (missions 01, 30-32, turns of 18-84 deg) this is 0.6-1.4x the
+        measured cut; ``position_error_m`` is added on top (BENCHMARKS.md)."""
         u, w = np.asarray(corner, float) - before, np.asarray(after, float) - corner
         lu, lw = float(np.linalg.norm(u)), float(np.linalg.norm(w))
         if lu < 1e-9 or lw < 1e-9:

@@ -45,7 +45,7 @@ def fly_plan_folder(folder: Path, sitl_directory: Path, run_dir: Path, speedup: 
     summary = _summary(folder)
     record = read_plan_dir(folder)
     home = json.loads(files[0].read_text())["mission"]["plannedHomePosition"]
-    sitl = start_sitl(sitl_directory, (home[0], home[1], home[2], 0.0), run_dir, speedup)
+    sitl = _booted_sitl(sitl_directory, (home[0], home[1], home[2], 0.0), Path(run_dir), speedup)
     rows = []
     try:
         for k, path in enumerate(files, start=1):
@@ -60,6 +60,21 @@ def fly_plan_folder(folder: Path, sitl_directory: Path, run_dir: Path, speedup: 
     finally:
         sitl.stop()
     return rows
+
+
+def _booted_sitl(directory: Path, home: tuple, run_dir: Path, speedup: float, attempts: int = 2) -> Sitl:
+    """A SITL that answered with a heartbeat. On a starved machine a booting SITL can exit before
+    its first heartbeat (seen once under a load of ~25 on 2 cores); it is then started once more."""
+    for attempt in range(attempts):
+        sitl = start_sitl(directory, home, run_dir / f"try{attempt}", speedup)
+        try:
+            VehicleLink(sitl.url, wait_s=60.0).close()
+            return sitl
+        except LinkError:
+            sitl.stop()
+            if attempt == attempts - 1:
+                raise
+    raise AssertionError("unreachable")
 
 
 def _fly(sitl: Sitl) -> FlightLog:

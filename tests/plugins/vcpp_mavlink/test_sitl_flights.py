@@ -42,8 +42,9 @@ def test_every_sortie_flies_as_planned_on_ardupilot(flights, key):
     assert len(rows) == summary["batteries"]
     for r in rows:
         assert "read-back matches" in r["upload"]
-        if key == "31":  # its geofence, enabled with the user's consent flag, at the plan's ceiling
+        if key == "31" and r["sortie"] == 1:  # its geofence, enabled with the consent flag, at the plan's ceiling
             assert "set FENCE_ALT_MAX=40, FENCE_ENABLE=1" in r["upload"]
+        assert "WARNING: the geofence" not in r["upload"]  # later sorties find it enabled already
         assert r["missed"] == [], f"sortie {r['sortie']}: navigation items never current nor reached"
         assert r["landed_disarmed"]
         assert abs(r["flown_s"] - r["planned_s"]) <= 0.15 * r["planned_s"], (r["flown_s"], r["planned_s"])

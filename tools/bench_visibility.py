@@ -64,7 +64,7 @@ def same_rays(model, scene, patches, camera, cands):
     from vcpp_pinhole.occlusion import Occluders
     from vcpp_pinhole.pinhole import occluder_triangles
 
-    occ = Occluders(occluder_triangles(scene, patches))
+    occ = Occluders(occluder_triangles(scene))
     points, owner = model._test_points(patches)
     blocks = PointBlocks(points, patches.normals[owner])
     step = max(1, model.options.chunk_pairs // len(points))

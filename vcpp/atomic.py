@@ -12,7 +12,7 @@ from typing import IO, Iterator
 @contextmanager
 def atomic_open(path: str | Path, newline: str | None = None, binary: bool = False) -> Iterator[IO]:
     """``with atomic_open(p) as fh: fh.write(...)``: ``p`` appears complete or not at all, with
-    the usual permissions (mkstemp alone would make it 0600)."""
+    the usual permissions (mkstemp alone would make it 0600); text, or bytes with ``binary``."""
     path = Path(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
     try:

@@ -11,9 +11,10 @@ from typing import Any, Mapping
 import numpy as np
 import trimesh
 
+from vcpp.atomic import atomic_open
 from vcpp.errors import InputFileError
 from vcpp.model.camera import Camera
-from vcpp.model.patches import Patches
+from vcpp.model.patches import Patches, PatchSurface
 from vcpp.model.requirement import Requirement
 from vcpp.model.scene import GeoOrigin, Scene
 from vcpp.model.viewpoints import Viewpoints
@@ -26,7 +27,7 @@ def viewpoint_id(k: int) -> str:
     return f"vp{k:04d}"
 
 SCENE_FILES = {"targets_file": "scene/targets.ply", "obstacles_file": "scene/obstacles.ply",
-               "patches_file": "scene/patches.npz"}
+               "ground_file": "scene/ground.ply", "patches_file": "scene/patches.npz"}
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -44,21 +45,48 @@ class PlanRecord:
 
 
 def write_scene_files(scene: Scene, patches: Patches, out_dir: Path) -> list[Path]:
-    """scene/targets.ply, scene/obstacles.ply (when any), scene/patches.npz."""
+    """Everything the visibility model saw, as docs/plan-json.md describes: scene/targets.ply
+    (the target as modelled), scene/obstacles.ply and scene/ground.ply (when any), and
+    scene/patches.npz (samples, normals, areas and the target faces each patch covers)."""
     folder = Path(out_dir) / "scene"
     folder.mkdir(parents=True, exist_ok=True)
-    written = [folder / "targets.ply"]
-    written[0].write_bytes(scene.target.export(file_type="ply"))
+    meshes = {"targets.ply": _bare(scene.targets)}
     if scene.obstacles:
-        path = folder / "obstacles.ply"
-        obstacles = trimesh.util.concatenate(list(scene.obstacles))
-        path.write_bytes(obstacles.export(file_type="ply"))
-        written.append(path)
-    path = folder / "patches.npz"
-    with path.open("wb") as f:
-        np.savez_compressed(f, triangles_m=patches.triangles_m, normals=patches.normals, part=patches.part)
-    written.append(path)
+        meshes["obstacles.ply"] = _bare(scene.obstacles)
+    ground = scene.ground_mesh()
+    if ground is not None:
+        meshes["ground.ply"] = ground
+    written = []
+    for name, mesh in meshes.items():
+        written.append(folder / name)
+        with atomic_open(written[-1], binary=True) as f:
+            f.write(mesh.export(file_type="ply"))
+    written.append(folder / "patches.npz")
+    with atomic_open(written[-1], binary=True) as f:
+        np.savez_compressed(f, **patch_arrays(patches))
     return written
+
+
+def patch_arrays(patches: Patches) -> dict[str, np.ndarray]:
+    """The arrays of scene/patches.npz (names and shapes in docs/plan-json.md)."""
+    arrays = {"triangles_m": patches.triangles_m, "normals": patches.normals, "part": patches.part,
+              "centres_m": patches.centers_m, "vertex_samples_m": patches.vertex_samples_m,
+              "areas_m2": patches.areas_m2}
+    if patches.surface is not None:
+        arrays.update(surface_triangles_m=patches.surface.triangles_m, surface_patch=patches.surface.patch,
+                      surface_face=patches.surface.face)
+    return arrays
+
+
+def _bare(meshes) -> trimesh.Trimesh:
+    """The meshes as one, geometry only (faces in order, part after part), so face indices in
+    patches.npz index the written file."""
+    vertices, faces, base = [], [], 0
+    for mesh in meshes:
+        vertices.append(np.asarray(mesh.vertices, float))
+        faces.append(np.asarray(mesh.faces, np.int64) + base)
+        base += len(mesh.vertices)
+    return trimesh.Trimesh(np.concatenate(vertices), np.concatenate(faces), process=False)
 
 
 def read_plan_dir(path: str | Path) -> PlanRecord:
@@ -118,4 +146,10 @@ def _read_patches(directory: Path, scene_doc: Mapping[str, Any]) -> Patches:
     if not path.is_file():
         raise InputFileError(f"plan scene file missing: {path}")
     with np.load(path) as data:
-        return Patches(triangles_m=data["triangles_m"], normals=data["normals"], part=data["part"])
+        surface = None
+        if "surface_face" in data:
+            surface = PatchSurface(triangles_m=data["surface_triangles_m"], patch=data["surface_patch"],
+                                   face=data["surface_face"])
+        return Patches(triangles_m=data["triangles_m"], normals=data["normals"], part=data["part"],
+                       centres_m=data["centres_m"] if "centres_m" in data else None,
+                       areas=data["areas_m2"] if "areas_m2" in data else None, surface=surface)

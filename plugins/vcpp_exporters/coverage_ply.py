@@ -19,7 +19,8 @@ SHORT_RGB = (240, 170, 40)
 
 class CoveragePlyExporter(StageBase):
     """Red: seen by none; orange: seen, but fewer times than required; then light to dark green
-    as the count rises past the multiplicity. Per-face colour and a per-face ``count`` property."""
+    as the count rises past the multiplicity. The faces are the pieces of the target surface
+    each patch stands for (or the patch triangles, for patches that are bare triangles)."""
 
     name: ClassVar[str] = "coverage-ply"
 
@@ -32,9 +33,11 @@ class CoveragePlyExporter(StageBase):
                 raise ValueError(f"filename must be a plain file name, got {self.filename!r}")
 
     def export(self, plan: Plan, out_dir: Path) -> list[Path]:
-        tri = plan.patches.triangles_m
+        surface, counts = plan.patches.surface, plan.coverage.per_patch_count
+        tri = plan.patches.triangles_m if surface is None else surface.triangles_m
+        counts = counts if surface is None else counts[surface.patch]
         mesh = trimesh.Trimesh(tri.reshape(-1, 3), np.arange(len(tri) * 3).reshape(-1, 3), process=False)
-        mesh.visual.face_colors = coverage_colors(plan.coverage.per_patch_count, plan.requirement.multiplicity)
+        mesh.visual.face_colors = coverage_colors(counts, plan.requirement.multiplicity)
         path = out_dir / self.options.filename
         path.write_bytes(mesh.export(file_type="ply"))
         return [path]

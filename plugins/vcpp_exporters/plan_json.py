@@ -1,4 +1,4 @@
-"""plan.json: the schema of ARCHITECTURE.md, plus the scene files beside it."""
+"""plan.json (schema in docs/plan-json.md), plus the scene files beside it."""
 
 from __future__ import annotations
 
@@ -18,7 +18,7 @@ from vcpp.stages import StageBase
 
 
 class PlanJsonExporter(StageBase):
-    """Writes plan.json and scene/{targets,obstacles}.ply + scene/patches.npz."""
+    """Writes plan.json and scene/{targets,obstacles,ground}.ply + scene/patches.npz."""
 
     name: ClassVar[str] = "plan-json"
 
@@ -51,9 +51,8 @@ def plan_document(plan: Plan, include_legs: bool = True) -> dict[str, Any]:
                    "lower_bound": sel.lower_bound, "gap": sel.gap, "info": dict(sel.info)},
         "route": {"home_m": np.asarray(route.home_m).tolist()},
         "candidates": {"count": len(plan.candidates)},
-        "scene": {**SCENE_FILES, "has_obstacles": bool(plan.scene.obstacles),
-                  "ground_z_m": plan.scene.ground_z_m, "target_names": list(plan.scene.target_names),
-                  "obstacle_names": list(plan.scene.obstacle_names)},
+        "scene": scene_section(plan),
+        "patches": _plain(dict(plan.patches.info)),
         "stages": dict(plan.stages),
         "timings_s": dict(plan.timings_s),
     }
@@ -63,6 +62,34 @@ def plan_document(plan: Plan, include_legs: bool = True) -> dict[str, Any]:
         doc["route"]["legs"] = [{"points_m": leg.points_m.tolist(), "duration_s": leg.duration_s}
                                 for leg in route.legs]
     return doc
+
+
+def scene_section(plan: Plan) -> dict[str, Any]:
+    scene = plan.scene
+    files = dict(SCENE_FILES)
+    if not scene.obstacles:
+        files.pop("obstacles_file")
+    if scene.ground_z_m is None:
+        files.pop("ground_file")
+    section = {**files, "has_obstacles": bool(scene.obstacles), "ground_z_m": scene.ground_z_m,
+               "target_names": list(scene.target_names), "obstacle_names": list(scene.obstacle_names),
+               "target_faces": int(sum(len(m.faces) for m in scene.targets))}
+    if "mesh_diagnosis" in scene.info:
+        section["mesh_diagnosis"] = _plain(scene.info["mesh_diagnosis"])
+    return section
+
+
+def _plain(value):
+    """JSON-ready copy: numpy scalars and arrays become Python numbers and lists."""
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
 
 
 def viewpoint_rows(plan: Plan) -> list[dict[str, Any]]:

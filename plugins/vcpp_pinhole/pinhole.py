@@ -23,7 +23,6 @@ from vcpp_pinhole.frustum_jit import PointBlocks, RayBuffer
 from vcpp_pinhole.jit_notice import compile_notice
 from vcpp_pinhole.occlusion import Occluders
 
-SHRINK = 0.02  # vertices are pulled this far toward the centroid so shared edges do not self-occlude
 RAY_BATCH = 32768  # occlusion rays per Embree call: ~0.9 MB of rays, reused while still in cache
 
 
@@ -91,15 +90,14 @@ class PinholeVisibility(StageBase):
         if self._prepared_for is None or self._prepared_for[0] is not scene or self._prepared_for[1] is not patches:
             points, owner = self._test_points(patches)
             blocks = PointBlocks(points, patches.normals[owner]) if self.options.backend == "jit" else None
-            occluders = Occluders(occluder_triangles(scene, patches)) if self.options.occlusion else None
+            occluders = Occluders(occluder_triangles(scene)) if self.options.occlusion else None
             self._prepared_for = (scene, patches, (points, owner, blocks, occluders))
         return self._prepared_for[2]
 
     def _test_points(self, patches: Patches) -> tuple[np.ndarray, np.ndarray]:
         if self.options.test == "centre":
             return patches.centers_m, np.arange(len(patches), dtype=np.int32)
-        tri, centre = patches.triangles_m, patches.centers_m[:, None, :]
-        points = (tri + SHRINK * (centre - tri)).reshape(-1, 3)
+        points = patches.vertex_samples_m.reshape(-1, 3)
         return points, np.repeat(np.arange(len(patches), dtype=np.int32), 3)
 
     def _cast_jit(self, camera, centres, rotations, blocks: PointBlocks, occluders: Occluders | None):
@@ -125,12 +123,10 @@ class PinholeVisibility(StageBase):
         return offsets, pj.astype(np.int32), hits
 
 
-def occluder_triangles(scene: Scene, patches: Patches) -> np.ndarray:
-    """(t, 3, 3): what blocks sight: the target as its patches describe it (so a patch never
-    hides behind the original, slightly different surface), the obstacles and the ground."""
-    parts = [patches.triangles_m.reshape(-1, 3, 3)]
-    parts += [m.triangles for m in scene.obstacles]
+def occluder_triangles(scene: Scene) -> np.ndarray:
+    """(t, 3, 3): what blocks sight: the real scene (the target mesh itself, the obstacles and
+    the ground plane); the patches' samples lie on the target's faces and their rays start
+    ``Occluders.lift_m`` off them."""
     ground = scene.ground_mesh()
-    if ground is not None:
-        parts.append(ground.triangles)
-    return np.concatenate(parts)
+    meshes = scene.targets + scene.obstacles + ((ground,) if ground is not None else ())
+    return np.concatenate([m.triangles for m in meshes])

@@ -1,4 +1,4 @@
-"""Surface patches: the small triangles of the target whose coverage is counted."""
+"""Surface patches: the regions of the target whose coverage is counted, and their sample points."""
 
 from __future__ import annotations
 
@@ -7,36 +7,89 @@ from typing import Any, Mapping
 
 import numpy as np
 
+SHRINK = 0.02
+"""Vertex samples of a bare-triangle patch are pulled this far toward its centroid, so edges shared
+with the neighbours do not self-occlude."""
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class PatchSurface:
+    """The piece of the original target surface each patch stands for, as triangles lying on the
+    target's own faces.
+
+    triangles_m : (f, 3, 3) float  pieces of target faces (each inside one face of ``Scene.target``)
+    patch       : (f,) int         the patch each piece belongs to
+    face        : (f,) int         the face of ``Scene.target`` each piece lies on
+    """
+
+    triangles_m: np.ndarray
+    patch: np.ndarray
+    face: np.ndarray
+
+    def __post_init__(self) -> None:
+        n = len(self.triangles_m)
+        if self.triangles_m.shape != (n, 3, 3) or self.patch.shape != (n,) or self.face.shape != (n,):
+            raise ValueError("PatchSurface arrays must be (f,3,3), (f,) and (f,)")
+
+    @property
+    def areas_m2(self) -> np.ndarray:
+        return _areas(self.triangles_m)
+
 
 @dataclass(frozen=True, kw_only=True, eq=False)
 class Patches:
-    """Triangular patches.
+    """Patches, each with a centre sample, three vertex samples and a normal.
 
-    triangles_m : (p, 3, 3) float  vertices of each patch
-    normals     : (p, 3) float     outward unit normals
+    triangles_m : (p, 3, 3) float  the three vertex samples of each patch, wound counter-clockwise
+                                   about its normal (a patch that is itself a triangle: its corners)
+    normals     : (p, 3) float     outward unit normals (area-weighted over the surface it stands for)
     part        : (p,) int         index of the target part each patch lies on
+    centres_m   : (p, 3) float     centre samples (default: the triangles' centroids)
+    areas       : (p,) float       areas in m2 (default: the triangles' areas)
+    surface     : the target surface each patch stands for (None: the triangle is the surface)
     """
 
     triangles_m: np.ndarray
     normals: np.ndarray
     part: np.ndarray
+    centres_m: np.ndarray | None = None
+    areas: np.ndarray | None = None
+    surface: PatchSurface | None = None
     info: Mapping[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         n = len(self.triangles_m)
         if self.triangles_m.shape != (n, 3, 3) or self.normals.shape != (n, 3) or self.part.shape != (n,):
             raise ValueError("Patches arrays must be (p,3,3), (p,3) and (p,)")
+        if self.centres_m is not None and self.centres_m.shape != (n, 3):
+            raise ValueError("Patches.centres_m must be (p,3)")
+        if self.areas is not None and self.areas.shape != (n,):
+            raise ValueError("Patches.areas must be (p,)")
 
     def __len__(self) -> int:
         return len(self.triangles_m)
 
     @property
     def centers_m(self) -> np.ndarray:
-        """(p, 3) centroids."""
-        return self.triangles_m.mean(axis=1)
+        """(p, 3) centre samples."""
+        return self.triangles_m.mean(axis=1) if self.centres_m is None else self.centres_m
 
     @property
     def areas_m2(self) -> np.ndarray:
         """(p,) areas."""
-        a, b, c = self.triangles_m[:, 0], self.triangles_m[:, 1], self.triangles_m[:, 2]
-        return 0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1)
+        return _areas(self.triangles_m) if self.areas is None else self.areas
+
+    @property
+    def vertex_samples_m(self) -> np.ndarray:
+        """(p, 3, 3) the points the ``vertices`` visibility test uses: the vertex samples of a
+        surface patch as they are (they lie on the target), a bare triangle's corners pulled
+        ``SHRINK`` toward its centroid."""
+        if self.surface is not None:
+            return self.triangles_m
+        tri = self.triangles_m
+        return tri + SHRINK * (self.centers_m[:, None, :] - tri)
+
+
+def _areas(tri: np.ndarray) -> np.ndarray:
+    a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
+    return 0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1)

@@ -18,7 +18,11 @@ def plan_summary(plan: Plan, out_dir: Path) -> str:
     info = plan.patches.info
     spread = f" (area cv {info['area_cv']:.2f})" if "area_cv" in info else ""
     if info.get("enclosed_dropped"):
-        spread += f", {info['enclosed_dropped']} left out against neighbouring solids"
+        spread += f", {info['enclosed_dropped']:.4g} m2 left out against or inside other solids"
+    fid = info.get("fidelity")
+    if fid:
+        spread += (f", samples within {fid['sample_distance_max_m']:.1e} m of the target, normals within "
+                   f"{fid['normal_deviation_max_deg']:.0f} deg of the faces they cover")
     lines += [
         f"patches: {cov.n_patches}{spread}, {int((~cov.seeable).sum())} no candidate can cover",
         f"candidates: {len(plan.candidates)}",

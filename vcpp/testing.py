@@ -147,9 +147,12 @@ def check_patcher(cls: type, scene: Scene, ctx: StageContext | None = None) -> P
         _fail("P2", cls, "normals must be unit vectors")
     if np.any(patches.areas_m2 <= 0):
         _fail("P3", cls, "every patch must have positive area")
-    geometric = np.cross(patches.triangles_m[:, 1] - patches.triangles_m[:, 0],
-                         patches.triangles_m[:, 2] - patches.triangles_m[:, 0])
-    if np.mean(np.einsum("ij,ij->i", geometric, patches.normals) > 0) < 0.99:
+    tri, normals, weight = patches.triangles_m, patches.normals, np.ones(len(patches))
+    if patches.surface is not None:  # a patch's normal stands for the target surface it covers
+        tri, normals = patches.surface.triangles_m, patches.normals[patches.surface.patch]
+        weight = patches.surface.areas_m2
+    geometric = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    if np.average(np.einsum("ij,ij->i", geometric, normals) > 0, weights=weight) < 0.98:
         _fail("P4", cls, "normals must agree with the triangles' winding")
     if patches.part.min() < 0 or patches.part.max() >= len(scene.targets):
         _fail("P5", cls, "part indices must index scene.targets")

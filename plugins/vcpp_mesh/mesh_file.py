@@ -14,6 +14,7 @@ from vcpp.model.scene import Scene
 from vcpp.options import Options
 from vcpp.stages import StageBase, StageContext
 
+from vcpp_mesh.diagnosis import diagnose_and_repair
 from vcpp_mesh.placement import Placement, place
 
 
@@ -21,7 +22,9 @@ EXAMPLE_MESH = Path(__file__).parent / "data" / "ellipsoid.obj"
 
 
 class MeshTarget(StageBase):
-    """A part or statue from a mesh file (relative paths start at the mission file's folder)."""
+    """A part or statue from a mesh file (relative paths start at the mission file's folder),
+    diagnosed and repaired before planning (``vcpp_mesh.diagnosis``): refused when it cannot
+    define an outside."""
 
     name: ClassVar[str] = "mesh"
     conformance_options: ClassVar[dict] = {"file": str(EXAMPLE_MESH), "height_m": 3.0}
@@ -49,12 +52,14 @@ class MeshTarget(StageBase):
         o = self.options
         path = ctx.resolve(o.file)
         ground = o.ground_z_m if o.ground else None
-        mesh = place(read_mesh(path), Placement(scale=o.scale, height_m=o.height_m, rotate_deg=o.rotate_deg,
+        repaired, diagnosis = diagnose_and_repair(read_mesh(path), path.name)
+        mesh = place(repaired, Placement(scale=o.scale, height_m=o.height_m, rotate_deg=o.rotate_deg,
                                                 translate_m=o.translate_m, on_ground=o.on_ground,
                                                 center_xy=o.center_xy), ground)
+        extents = "extents " + " x ".join(f"{e:.2f}" for e in mesh.extents) + " m"
         return Scene(targets=(mesh,), ground_z_m=ground, target_names=(path.stem,),
-                     info={"summary_lines": [f"mesh {path.name}: {len(mesh.faces)} faces, extents "
-                                             + " x ".join(f"{e:.2f}" for e in mesh.extents) + " m"]})
+                     info={"summary_lines": [diagnosis.line(path.name) + f"; {extents}"],
+                           "mesh_diagnosis": diagnosis.to_dict()})
 
 
 def read_mesh(path: Path) -> trimesh.Trimesh:
@@ -64,9 +69,24 @@ def read_mesh(path: Path) -> trimesh.Trimesh:
     try:
         loaded = trimesh.load(path, force="mesh")
     except Exception as exc:  # trimesh raises many kinds for bad files
-        raise InputFileError(f"cannot read mesh {path}: {exc}") from None
+        raise InputFileError(f"cannot read mesh {path}: {read_problem(exc, path)}") from None
     if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
         raise InputFileError(f"mesh file {path} holds no triangles")
     if not np.all(np.isfinite(loaded.vertices)):
         raise InputFileError(f"mesh file {path} has non-finite vertex coordinates")
     return loaded
+
+
+def read_problem(exc: Exception, path: Path) -> str:
+    """What a reader's exception means, in words (a KeyError's text alone is just ``'y'``)."""
+    kind = path.suffix.lstrip(".").upper() or "mesh"
+    if isinstance(exc, KeyError):
+        return f"not a valid {kind} file: a required field ({exc.args[0] if exc.args else '?'}) is missing"
+    if isinstance(exc, IndexError):
+        return f"not a valid {kind} file: a face refers to a vertex that does not exist"
+    if isinstance(exc, (UnicodeDecodeError, EOFError)):
+        return f"not a valid {kind} file: it ends early or holds bytes that are not {kind} data"
+    text = str(exc).strip()
+    if len(text.split()) < 3:
+        return f"not a valid {kind} file ({type(exc).__name__}{': ' + text if text else ''})"
+    return f"not a valid {kind} file: {text}"

@@ -35,8 +35,10 @@ def test_viewpoints_csv(plan, tmp_path):
 def test_coverage_ply_colours_by_count(plan, tmp_path):
     (path,) = instantiate(CoveragePlyExporter).export(plan, tmp_path)
     mesh = trimesh.load(path, process=False)
-    assert len(mesh.faces) == len(plan.patches)
-    expected = coverage_colors(plan.coverage.per_patch_count, plan.requirement.multiplicity)
+    surface = plan.patches.surface  # the pieces of the real surface, coloured by their patch
+    assert len(mesh.faces) == len(surface.triangles_m) > len(plan.patches)
+    assert np.allclose(mesh.triangles, surface.triangles_m, atol=1e-5)
+    expected = coverage_colors(plan.coverage.per_patch_count[surface.patch], plan.requirement.multiplicity)
     assert np.array_equal(mesh.visual.face_colors, expected)
 
 

@@ -65,3 +65,62 @@ def test_bad_box_tables():
         instantiate(BoxTarget, {"obstacles": [{"center_xy_m": [1, 2]}]})
     with pytest.raises(MissionError, match="box size_m must be positive"):
         instantiate(BoxesTarget, {"boxes": [{"size_m": [1, 0, 1]}]})
+
+
+# -- diagnosis before planning (issue 13) --------------------------------------------------------
+
+def mesh_scene(path, **options):
+    return instantiate(MeshTarget, {"file": str(path), **options}).build(context())
+
+
+def test_open_mesh_is_diagnosed_not_refused(data_dir):
+    scene = mesh_scene(data_dir / "meshes" / "teapot.stl", height_m=1.0)
+    d = scene.info["mesh_diagnosis"]
+    assert d["open_boundary_edges"] > 0 and d["closed_shells"] < d["shells"]
+    line = scene.info["summary_lines"][0]
+    assert "open boundary edges" in line and "shell(s)" in line
+
+
+def test_several_bodies_are_made_consistent_and_outward(data_dir):
+    scene = mesh_scene(data_dir / "meshes" / "multibody.stl")
+    d = scene.info["mesh_diagnosis"]
+    assert d["shells"] == 2 and d["closed_shells"] == 2 and d["inconsistent_edges"] > 0 and d["repairs"]
+    for body in scene.target.split(only_watertight=True):
+        assert body.volume > 0  # every body's normals point out after the repair
+
+
+def test_flipped_normals_are_turned_outward(tmp_path):
+    box = trimesh.creation.box(extents=[2.0, 3.0, 4.0])
+    trimesh.Trimesh(box.vertices, box.faces[:, ::-1], process=False).export(tmp_path / "flipped.stl")
+    scene = mesh_scene(tmp_path / "flipped.stl")
+    assert scene.target.volume == pytest.approx(24.0)
+    assert any("inside out" in r for r in scene.info["mesh_diagnosis"]["repairs"])
+
+
+def test_duplicate_and_degenerate_faces_are_removed(tmp_path):
+    box = trimesh.creation.box()
+    faces = np.vstack([box.faces, box.faces[:2], [[0, 0, 1]]])
+    trimesh.Trimesh(box.vertices, faces, process=False).export(tmp_path / "dup.ply")
+    scene = mesh_scene(tmp_path / "dup.ply")
+    d = scene.info["mesh_diagnosis"]
+    assert len(scene.target.faces) == 12 and d["duplicate_faces"] == 2 and scene.target.is_watertight
+
+
+def test_triangle_soup_is_refused_in_one_line(tmp_path):
+    rng = np.random.default_rng(0)
+    soup = trimesh.Trimesh(rng.random((90, 3)), np.arange(90).reshape(-1, 3), process=False)
+    soup.export(tmp_path / "soup.stl")
+    with pytest.raises(InputFileError, match="triangle soup: 30 of 30 faces share no edge"):
+        mesh_scene(tmp_path / "soup.stl")
+
+
+def test_read_errors_are_words(tmp_path):
+    ply = tmp_path / "noy.ply"
+    ply.write_text("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float z\n"
+                   "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0\n1 0\n0 1\n3 0 1 2\n")
+    with pytest.raises(InputFileError, match=r"not a valid PLY file: a required field \(y\) is missing"):
+        mesh_scene(ply)
+    obj = tmp_path / "bad.obj"
+    obj.write_text("v 0 0 0\nv 1 0 0\nf 1 2 7\n")
+    with pytest.raises(InputFileError, match="a face refers to a vertex that does not exist"):
+        mesh_scene(obj)

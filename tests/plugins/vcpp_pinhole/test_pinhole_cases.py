@@ -102,3 +102,42 @@ def test_kernel_matches_numpy_in_vertices_mode(small):
     assert jit.nnz > 0 and (jit != ref).nnz == 0
     centre = instantiate(PinholeVisibility).compute(*args)
     assert jit.nnz < centre.nnz  # whole patches are a stricter test than their centres
+
+
+# -- occlusion by the real target (issue 13) -----------------------------------------------------
+
+def _surface_case(target, ground_z_m=0.0, **patch_options):
+    from vcpp_patches.uniform import UniformPatcher
+
+    scene = Scene(targets=(target,), ground_z_m=ground_z_m)
+    return scene, instantiate(UniformPatcher, patch_options).patch(scene, context())
+
+
+def _seen(scene, surface_patches, eyes, test="centre"):
+    eyes = np.asarray(eyes, float)
+    vps = Viewpoints.looking(eyes, scene.target.centroid[None] - eyes)
+    model = instantiate(PinholeVisibility, {"test": test})
+    return model.compute(scene, surface_patches, CAM, vps, context()).toarray()
+
+
+@pytest.mark.parametrize("test", ["centre", "vertices"])
+def test_thin_wall_hides_its_far_side(test):
+    wall = trimesh.creation.box(extents=[4.0, 0.1, 3.0])
+    wall.apply_translation([0, 0, 1.5])
+    scene, p = _surface_case(wall, target_patches=120)
+    seen = _seen(scene, p, [[0.0, -8.0, 1.5]], test)[0]
+    near, far = p.normals[:, 1] < -0.999, p.normals[:, 1] > 0.999
+    assert seen[near].mean() > 0.9 and not seen[far].any()
+
+
+def test_inner_shell_is_hidden_by_the_outer_one():
+    outer = trimesh.creation.box(extents=[4.0, 4.0, 4.0])
+    inner = trimesh.creation.box(extents=[2.0, 2.0, 2.0])
+    both = trimesh.util.concatenate([outer, inner])
+    both.apply_translation([0, 0, 2.0])
+    scene, p = _surface_case(both, target_patches=300, drop_enclosed=False)
+    eyes = [[9.0, 0.0, 2.0], [-9.0, 0.0, 2.0], [0.0, 9.0, 2.0], [0.0, -9.0, 2.0], [0.5, 0.5, 12.0]]
+    seen = _seen(scene, p, eyes).any(axis=0)
+    on_inner = np.abs(p.centers_m - [0, 0, 2.0]).max(axis=1) < 1.01
+    assert on_inner.sum() > 10 and not seen[on_inner].any()
+    assert seen[~on_inner & (p.normals[:, 2] > -0.5)].mean() > 0.9

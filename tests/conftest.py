@@ -28,3 +28,20 @@ def small(plugins):
 @pytest.fixture(scope="session")
 def data_dir() -> Path:
     return DATA
+
+
+@pytest.fixture
+def recheck_coverage(plugins, tmp_path):
+    """``recheck_coverage(plan)``: writes plan.json and the scene files, runs the independent
+    `coverage` checker on them and asserts it agrees with the claimed coverage."""
+    from vcpp.testing import context, instantiate
+
+    def check(plan):
+        folder = tmp_path / "coverage-recheck"
+        folder.mkdir(exist_ok=True)
+        instantiate(plugins.exporters.get("plan-json")).export(plan, folder)
+        report = instantiate(plugins.checkers.get("coverage")).check(folder, None, folder, context())
+        assert report.passed, "\n".join(report.lines)
+        return report
+
+    return check

@@ -19,7 +19,8 @@ def box_plan(plugins):
     return run(load_mission(MISSIONS / "01_box_inspection.toml"), plugins)
 
 
-def test_box_plan_meets_requirement(box_plan):
+def test_box_plan_meets_requirement(box_plan, recheck_coverage):
+    recheck_coverage(box_plan)
     assert box_plan.coverage.met and box_plan.coverage.covered_ratio == 1.0
     assert 4 <= len(box_plan.route.order) <= 40
     assert box_plan.route.total_s == pytest.approx(box_plan.route.travel_s + box_plan.route.inspection_s)

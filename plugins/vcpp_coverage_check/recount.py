@@ -10,7 +10,9 @@ import math
 import numpy as np
 import trimesh
 
-LIFT = 5e-5  # ray origins start this share of the target's diagonal off the surface, along the normal
+LIFT = 2e-5
+"""Ray origins start this share of the whole scene's diagonal (target, obstacles and ground, as
+written) off the surface, along the patch normal: the offset docs/plan-json.md defines."""
 
 
 def seen_by(camera: dict, position_m: np.ndarray, rotation: np.ndarray, points_m: np.ndarray,
@@ -60,7 +62,7 @@ def recount(files, camera: dict, positions_m: np.ndarray, rotations: np.ndarray,
     normals = files.normals[owner]
     caster = trimesh.ray.ray_pyembree.RayMeshIntersector(files.scene) if trimesh.ray.has_embree \
         else trimesh.ray.ray_triangle.RayMeshIntersector(files.scene)
-    size = float(np.linalg.norm(files.target.extents))
+    size = float(np.linalg.norm(files.scene.extents))
     need = 1 if test == "centre" else 3
     counts = np.zeros(len(files.centres_m), int)
     for position, rotation in zip(positions_m, rotations):

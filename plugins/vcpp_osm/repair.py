@@ -11,6 +11,7 @@ from shapely.geometry.base import BaseGeometry
 GRID_M = 0.001  # snap to millimetres: removes repeated points, keeps the output valid
 ZERO_AREA_M2 = 0.01  # collinear nodes (after projection: a few mm2) count as zero area
 SLIVER_HALF_WIDTH_M = 0.05  # area / perimeter below this (a strip under ~10 cm wide) is a sliver
+APART_M = 0.01  # pieces that touch at a point or along an edge are each pulled in this far
 
 
 @dataclass(frozen=True)
@@ -50,6 +51,23 @@ def _valid_union(polys: list[Polygon], notes: list[str]) -> BaseGeometry:
     return merged
 
 
+def _apart(parts: list[Polygon], notes: list[str]) -> list[Polygon]:
+    """Pieces that touch (a bow-tie's two triangles meet at a point) would extrude into solids
+    sharing a vertical edge, a non-manifold building: each touching piece is pulled in by
+    ``APART_M`` so they become separate valid polygons."""
+    touching = {i for i, a in enumerate(parts) for j, b in enumerate(parts) if i != j and a.intersects(b)}
+    if not touching:
+        return parts
+    out = []
+    for i, part in enumerate(parts):
+        if i in touching:
+            part = shapely.set_precision(part.buffer(-APART_M, join_style="mitre"), GRID_M)
+        out.extend(p for p in _polygons(part) if p.area > 0)
+    notes.append(f"{len(touching)} pieces touching at a point or edge (a bow-tie) made separate polygons, "
+                 f"each pulled in {100 * APART_M:g} cm")
+    return out
+
+
 def clean_footprint(polys: list[Polygon], min_area_m2: float) -> Cleaned:
     """A valid (Multi)Polygon in metres from outer rings with their holes, or None with a reason
     ("zero_area", "too_small")."""
@@ -69,6 +87,7 @@ def clean_footprint(polys: list[Polygon], min_area_m2: float) -> Cleaned:
     if not kept:
         reason = "zero_area" if area < ZERO_AREA_M2 else "too_small"
         return Cleaned(None, tuple(notes), reason)
+    kept = _apart(kept, notes)
     out = kept[0] if len(kept) == 1 else MultiPolygon(kept)
     if not out.is_valid:  # dropping a hole can't break validity, but be sure before extruding
         out = shapely.set_precision(shapely.make_valid(out), GRID_M)

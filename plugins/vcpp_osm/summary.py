@@ -12,6 +12,8 @@ from vcpp_osm.importer import ImportResult
 def _label(b: Building) -> str:
     return f"{b.osm_id} '{b.name}'" if b.name else b.osm_id
 
+CONSOLE_WARNINGS = 10  # repairs that change a footprint's shape printed on the console, the rest counted
+
 
 def summary_lines(path: Path, result: ImportResult, targets: list[Building], obstacles: list[Building],
                   mesh_names: list[str], party_m2: float = 0.0, area_m2: float = 0.0) -> list[str]:
@@ -31,6 +33,10 @@ def summary_lines(path: Path, result: ImportResult, targets: list[Building], obs
         f"osm: {len(targets)} target(s): {names}{merged}; {len(obstacles)} obstacle(s) nearby",
         f"osm: {s['warnings']} warning(s); {ATTRIBUTION}",
     ]
+    bowties = [w for w in result.log.warnings if "bow-tie" in w]
+    lines += [f"osm: warning: {w}" for w in bowties[:CONSOLE_WARNINGS]]
+    if len(bowties) > CONSOLE_WARNINGS:
+        lines.append(f"osm: ... and {len(bowties) - CONSOLE_WARNINGS} more bow-tie repairs (footprints.geojson lists all)")
     if party_m2 > 0 and area_m2 > 0:
         lines.insert(3, f"osm: {party_m2:.0f} m2 ({100 * party_m2 / area_m2:.1f} %) of the target surface is "
                         "wall shared with a neighbour: no viewpoint can see it")

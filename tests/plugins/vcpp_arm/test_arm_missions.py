@@ -16,10 +16,11 @@ MISSIONS = Path(__file__).resolve().parents[3] / "missions"
 
 @pytest.mark.slow
 @pytest.mark.parametrize("mission, dof", [("40_arm_fixed_table.toml", 6), ("41_arm_turntable.toml", 7)])
-def test_arm_mission_end_to_end(mission, dof, tmp_path):
+def test_arm_mission_end_to_end(mission, dof, tmp_path, recheck_coverage):
     plugins = load_plugins()
     plan = run(load_mission(MISSIONS / mission), plugins)
     assert plan.coverage.met
+    recheck_coverage(plan)
     route, sel = plan.route, plan.selection
     travel_owner = np.asarray(route.nodes)
     assert sel.ordered and len(route.order) == len(travel_owner) >= 3

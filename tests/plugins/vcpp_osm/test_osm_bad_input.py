@@ -4,6 +4,7 @@ a file that cannot be parsed at all is one InputFileError."""
 import bz2
 import json
 
+import numpy as np
 import pytest
 
 from vcpp.errors import InputFileError
@@ -134,6 +135,27 @@ def test_self_intersecting_footprint_is_repaired(tmp_path):
     assert b.mesh.is_watertight and b.mesh.volume == pytest.approx(b.polygon_m.area * 10.0)
     assert "repaired: invalid ring (Self-intersection" in _one_warning(log, "way/5")
     assert log.summary()["repaired"] == 1
+    # two separate valid polygons, so the solid is two closed manifold prisms, not one sharing an edge
+    first, second = b.polygon_m.geoms
+    assert first.is_valid and second.is_valid and first.distance(second) > 0.01
+    edges = np.unique(b.mesh.edges_sorted, axis=0, return_counts=True)[1]
+    assert edges.max() == 2 and len(b.mesh.split(only_watertight=True)) == 2
+    welded = b.mesh.copy()
+    welded.merge_vertices()
+    assert welded.is_watertight  # still manifold with coincident vertices welded
+    assert "bow-tie" in _one_warning(log, "way/5")
+
+
+def test_bow_tie_warning_is_printed_on_the_console(tmp_path):
+    from vcpp.testing import context, instantiate
+    from vcpp_osm.target import OsmTarget
+
+    pts = [(0, 0), (20, 20), (20, 0), (0, 20)]
+    nodes = [_node(500 + k, x, y) for k, (x, y) in enumerate(pts)]
+    osm = _write(tmp_path, _osm(*nodes, _way(5, [500, 501, 502, 503, 500], {"building": "yes", "height": "10"})))
+    scene = instantiate(OsmTarget, {"file": str(osm), "targets": ["way/5"]}).build(context())
+    lines = scene.info["summary_lines"]  # what `vcpp scene` and `vcpp plan` print
+    assert any(line.startswith("osm: warning: way/5: repaired:") and "bow-tie" in line for line in lines)
 
 
 def test_zero_area_and_tiny_footprints_are_skipped(tmp_path):

@@ -51,7 +51,7 @@ def test_unreadable_map_file_exits_2_with_one_line(tmp_path, payload):
 
 
 @pytest.mark.slow
-def test_cathedral_parts_merged_leave_no_unseeable_patch():
+def test_cathedral_parts_merged_leave_no_unseeable_patch(recheck_coverage):
     from vcpp.model.mission import load_mission
     from vcpp.pipeline import run
 
@@ -59,10 +59,11 @@ def test_cathedral_parts_merged_leave_no_unseeable_patch():
     assert plan.scene.target_names == ("way/419479428",)
     assert plan.coverage.seeable.all()  # no shared inner wall became a patch
     assert plan.coverage.met and plan.coverage.covered_ratio == 1.0
+    recheck_coverage(plan)
 
 
 @pytest.mark.slow
-def test_tower_picked_by_point_plans_to_its_ratio():
+def test_tower_picked_by_point_plans_to_its_ratio(recheck_coverage):
     from vcpp.model.mission import load_mission
     from vcpp.pipeline import run
 
@@ -70,3 +71,4 @@ def test_tower_picked_by_point_plans_to_its_ratio():
     assert plan.scene.target_names == ("way/123525580",) and plan.scene.target.bounds[1][2] == 70.0
     assert plan.coverage.met and plan.coverage.covered_ratio >= 0.9
     assert plan.coverage.seeable.mean() > 0.9  # the rest: party walls and narrow gaps
+    recheck_coverage(plan)

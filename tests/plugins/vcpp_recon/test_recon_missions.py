@@ -33,10 +33,11 @@ def plugins():
 @pytest.mark.parametrize("mission, views", [("50_box_reconstruction_check.toml", 16),
                                             ("51_box_minimal_plan_check.toml", 10),
                                             ("52_box_connected_plan_check.toml", 18)])
-def test_mission_plans_and_exports_the_planned_cameras_for_colmap(plugins, tmp_path, mission, views):
+def test_mission_plans_and_exports_the_planned_cameras_for_colmap(plugins, tmp_path, mission, views, recheck_coverage):
     m = load_mission(MISSIONS / mission)
     plan = run(m, plugins)
     assert plan.coverage.met
+    recheck_coverage(plan)
     assert len(plan.route.order) == pytest.approx(views, abs=3)
     write_outputs(plan, tmp_path, plugins)
     rec = pycolmap.Reconstruction()

@@ -23,8 +23,9 @@ def plan(name, plugins):
     ("12_buildings_medial_rkga.toml", "medial", "rkga"),
     ("13_statue_dilation_reconstruction.toml", "dilation", "ilp"),
 ])
-def test_cover_missions_meet_their_requirement(plugins, name, sampler, solver):
+def test_cover_missions_meet_their_requirement(plugins, name, sampler, solver, recheck_coverage):
     p = plan(name, plugins)
+    recheck_coverage(p)
     assert p.stages["sampler"]["name"] == sampler and p.stages["solver"]["name"] == solver
     assert p.coverage.met and p.selection.status in ("heuristic", "optimal", "timeout")
     assert len(p.route.order) == len(p.selection.chosen) > 0
@@ -34,8 +35,9 @@ def test_cover_missions_meet_their_requirement(plugins, name, sampler, solver):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["14_footprint_connected_reconstruction.toml", "15_footprint_connected_ilp.toml"])
-def test_connected_missions_return_one_component_above_min_height(plugins, name):
+def test_connected_missions_return_one_component_above_min_height(plugins, name, recheck_coverage):
     p = plan(name, plugins)
+    recheck_coverage(p)
     solver = p.mission.stages["solver"].options
     adj = adjacency(p.candidates.positions_m, p.visibility, solver["distance_m"], solver["min_shared"])
     assert p.coverage.met and p.selection.info["components"] == 1

@@ -50,3 +50,32 @@ def counts_for(region_area_m2: np.ndarray, target: int) -> np.ndarray:
             break
         patch_m2 *= counts.sum() / target
     return counts
+
+
+WIDEST_DEG = 80.0
+"""No piece of a patch may face more than this away from the patch's (area-weighted) normal."""
+
+
+def split_wide(patch: np.ndarray, centres_m: np.ndarray, normals: np.ndarray, areas_m2: np.ndarray,
+               rounds: int = 6) -> np.ndarray:
+    """Patches holding pieces that face more than ``WIDEST_DEG`` away from the patch normal (the
+    two sides of a thin smooth part, a small region merged round a corner) halved by normal
+    alone, until none is left; labels renumbered."""
+    patch = patch.copy()
+    for _ in range(rounds):
+        n = int(patch.max()) + 1
+        mean = np.stack([np.bincount(patch, weights=normals[:, k] * areas_m2, minlength=n) for k in range(3)], axis=1)
+        mean /= np.maximum(np.linalg.norm(mean, axis=1, keepdims=True), 1e-300)
+        cos = np.einsum("ij,ij->i", normals, mean[patch])
+        worst = np.full(n, 1.0)
+        np.minimum.at(worst, patch, cos)
+        wide = np.flatnonzero(worst < np.cos(np.radians(WIDEST_DEG)))
+        if not len(wide):
+            break
+        order = np.argsort(patch, kind="stable")
+        bounds = np.searchsorted(patch[order], np.arange(n + 1))
+        for k, p in enumerate(wide):
+            idx = order[bounds[p]:bounds[p + 1]]
+            half = bisect_by_area(centres_m[idx], normals[idx], areas_m2[idx], 1e12, 2)  # by normal alone
+            patch[idx[half == 1]] = n + k
+    return np.unique(patch, return_inverse=True)[1]

@@ -17,7 +17,7 @@ from vcpp.stages import StageBase, StageContext
 
 from vcpp_patches.enclosed import enclosed_pieces
 from vcpp_patches.fidelity import fidelity
-from vcpp_patches.partition import bisect_by_area, counts_for
+from vcpp_patches.partition import bisect_by_area, counts_for, split_wide
 from vcpp_patches.pieces import bisect_to_edge
 from vcpp_patches.regions import merge_small, smooth_regions
 from vcpp_patches.samples import sample_patches
@@ -123,7 +123,7 @@ class UniformPatcher(StageBase):
         for r in range(len(regions)):
             idx = order[bounds[r]:bounds[r + 1]]
             patch[idx] = first[r] + bisect_by_area(centres[idx], normals[idx], areas[idx], edge_m, int(counts[r]))
-        return np.unique(patch, return_inverse=True)[1]  # a region with fewer pieces than patches
+        return split_wide(np.unique(patch, return_inverse=True)[1], centres, normals, areas)
 
     def _kept(self, scene: Scene, pieces: np.ndarray, normals: np.ndarray, face: np.ndarray):
         """(f,) bool pieces kept, and the area left out per reason (m2)."""

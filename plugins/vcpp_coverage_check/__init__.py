@@ -2,9 +2,7 @@
 
 import vcpp
 
-from vcpp_coverage_check.checker import CoverageChecker
-
 
 @vcpp.hookimpl
 def vcpp_register_checkers(register):
-    register.add(CoverageChecker)
+    register.lazy("coverage", "vcpp_coverage_check.checker:CoverageChecker")

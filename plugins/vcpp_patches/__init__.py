@@ -1,4 +1,4 @@
-"""First-party patcher: isotropic remeshing into near-uniform triangular patches."""
+"""First-party patcher `uniform`: the target's own faces grouped into near-equal-area patches."""
 
 import vcpp
 

@@ -52,7 +52,7 @@ def plan_document(plan: Plan, include_legs: bool = True) -> dict[str, Any]:
         "route": {"home_m": np.asarray(route.home_m).tolist()},
         "candidates": {"count": len(plan.candidates)},
         "scene": scene_section(plan),
-        "patches": _plain(dict(plan.patches.info)),
+        "patches": dict(plan.patches.info),  # numpy values are made plain by write_json_atomic
         "stages": dict(plan.stages),
         "timings_s": dict(plan.timings_s),
     }
@@ -75,21 +75,8 @@ def scene_section(plan: Plan) -> dict[str, Any]:
                "target_names": list(scene.target_names), "obstacle_names": list(scene.obstacle_names),
                "target_faces": int(sum(len(m.faces) for m in scene.targets))}
     if "mesh_diagnosis" in scene.info:
-        section["mesh_diagnosis"] = _plain(scene.info["mesh_diagnosis"])
+        section["mesh_diagnosis"] = dict(scene.info["mesh_diagnosis"])
     return section
-
-
-def _plain(value):
-    """JSON-ready copy: numpy scalars and arrays become Python numbers and lists."""
-    if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    if isinstance(value, np.generic):
-        return value.item()
-    return value
 
 
 def viewpoint_rows(plan: Plan) -> list[dict[str, Any]]:

@@ -124,3 +124,20 @@ def test_read_errors_are_words(tmp_path):
     obj.write_text("v 0 0 0\nv 1 0 0\nf 1 2 7\n")
     with pytest.raises(InputFileError, match="a face refers to a vertex that does not exist"):
         mesh_scene(obj)
+
+
+def test_soup_mission_exits_2_with_one_line_and_no_output(tmp_path, capsys):
+    from vcpp.cli import main
+
+    rng = np.random.default_rng(1)
+    trimesh.Trimesh(rng.random((60, 3)), np.arange(60).reshape(-1, 3), process=False).export(tmp_path / "soup.stl")
+    (tmp_path / "m.toml").write_text(
+        '[target]\nname = "mesh"\nfile = "soup.stl"\n'
+        '[camera]\nwidth_px = 3000\nheight_px = 2000\nfocal_35mm_mm = 20.0\ndepth_min_m = 1.0\n'
+        'depth_max_m = 30.0\nmax_incidence_deg = 80.0\n'
+        '[patches]\nname = "uniform"\n[sampler]\nname = "offset"\n[visibility]\nname = "pinhole"\n'
+        '[solver]\nname = "greedy"\n[platform]\nname = "multirotor"\n')
+    code = main(["plan", str(tmp_path / "m.toml"), "-o", str(tmp_path / "out"), "--quiet"])
+    err = capsys.readouterr().err
+    assert code == 2 and "triangle soup" in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "out").exists()

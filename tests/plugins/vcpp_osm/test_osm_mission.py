@@ -26,6 +26,8 @@ def test_helsinki_mission_plans_end_to_end(tmp_path):
     plan = json.loads((tmp_path / "plan" / "plan.json").read_text())
     assert plan["frame"]["origin_lat_deg"] == pytest.approx(60.17210825)
     assert plan["coverage"]["covered_ratio"] >= 0.95
+    assert abs(plan["coverage"]["patches"] - 1200) <= 120  # as asked, after the floors are left out
+    assert "check coverage: passed" in run.stdout  # the mission's independent re-count
     assert plan["stages"]["target"]["targets"] == ["relation/6066"]
     # no viewpoint sits inside the target or a neighbour, and each maps back to the right place
     scene = _vcpp("scene", MISSION, "-o", tmp_path / "scene")

@@ -34,7 +34,8 @@ def test_light_commands_import_no_heavy_library(argv):
     loaded = {m.split(".")[0] for m in modules_after(argv)}
     assert not loaded & set(HEAVY), sorted(loaded & set(HEAVY))
     assert not {m for m in loaded if m.startswith("vcpp_") and m != "vcpp_spiral"} - {
-        "vcpp_arm", "vcpp_calib", "vcpp_cover", "vcpp_district", "vcpp_exporters", "vcpp_mavlink", "vcpp_mesh",
+        "vcpp_arm", "vcpp_calib", "vcpp_cover", "vcpp_coverage_check", "vcpp_district", "vcpp_exporters",
+        "vcpp_mavlink", "vcpp_mesh",
         "vcpp_multirotor", "vcpp_osm", "vcpp_patches", "vcpp_pinhole", "vcpp_recon", "vcpp_samplers",
         "vcpp_sequencing", "vcpp_viewplan"}
 

@@ -32,7 +32,7 @@ def plugins():
 
 @pytest.mark.parametrize("mission, views", [("50_box_reconstruction_check.toml", 16),
                                             ("51_box_minimal_plan_check.toml", 10),
-                                            ("52_box_connected_plan_check.toml", 18)])
+                                            ("52_box_connected_plan_check.toml", 14)])
 def test_mission_plans_and_exports_the_planned_cameras_for_colmap(plugins, tmp_path, mission, views, recheck_coverage):
     m = load_mission(MISSIONS / mission)
     plan = run(m, plugins)

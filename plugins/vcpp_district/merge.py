@@ -16,18 +16,19 @@ from vcpp.stages import CoverProblem, StageContext
 from vcpp_district.subproblem import SubResult
 
 
-def district_patches(results: list[SubResult]) -> Patches:
-    """Every sub-problem's patches in one set; ``part`` is the target's index in the district."""
-    return Patches(triangles_m=np.concatenate([r.patches.triangles_m for r in results]),
-                   normals=np.concatenate([r.patches.normals for r in results]),
-                   part=np.concatenate([np.full(len(r.patches), r.index) for r in results]),
-                   info={"district_patches_per_target": [len(r.patches) for r in results]})
+def district_patches(results: list[SubResult], scene: Scene) -> Patches:
+    """Every sub-problem's patches in one set, samples and surface pieces kept; ``part`` is the
+    target's index in the district and the pieces' faces index the district's target mesh."""
+    offsets = np.concatenate([[0], np.cumsum([len(m.faces) for m in scene.targets])])
+    return Patches.concat([r.patches for r in results], face_offsets=[int(offsets[r.index]) for r in results],
+                          parts=[r.index for r in results],
+                          info={"district_patches_per_target": [len(r.patches) for r in results]})
 
 
 def merge_and_route(mission: Mission, stages: dict, scene: Scene, results: list[SubResult],
                     ctx: StageContext, timer: Timer):
     """(patches, pooled candidates, visibility, selection, route, coverage) of the district."""
-    patches = district_patches(results)
+    patches = district_patches(results, scene)
     pooled = Viewpoints.concat([r.chosen for r in results])
     platform, solver = stages["platform"], stages["solver"]
     with timer("merge_visibility"):

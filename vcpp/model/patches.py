@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Mapping
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 
@@ -68,6 +68,24 @@ class Patches:
 
     def __len__(self) -> int:
         return len(self.triangles_m)
+
+    @staticmethod
+    def concat(items: Sequence["Patches"], face_offsets: Sequence[int], parts: Sequence[int],
+               info: Mapping[str, Any] | None = None) -> "Patches":
+        """Several patch sets as one, every sample and piece kept: set ``k``'s pieces lie on faces
+        shifted by ``face_offsets[k]`` and its patches on part ``parts[k]`` of the joint scene."""
+        surfaces = [p.surface for p in items]
+        surface = None
+        if surfaces and all(s is not None for s in surfaces):
+            first = np.cumsum([0] + [len(p) for p in items[:-1]])
+            surface = PatchSurface(triangles_m=np.concatenate([s.triangles_m for s in surfaces]),
+                                   patch=np.concatenate([s.patch + f for s, f in zip(surfaces, first)]),
+                                   face=np.concatenate([s.face + o for s, o in zip(surfaces, face_offsets)]))
+        return Patches(triangles_m=np.concatenate([p.triangles_m for p in items]),
+                       normals=np.concatenate([p.normals for p in items]),
+                       part=np.concatenate([np.full(len(p), k, int) for p, k in zip(items, parts)]),
+                       centres_m=np.concatenate([p.centers_m for p in items]),
+                       areas=np.concatenate([p.areas_m2 for p in items]), surface=surface, info=dict(info or {}))
 
     @property
     def centers_m(self) -> np.ndarray:

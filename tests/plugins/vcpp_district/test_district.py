@@ -65,8 +65,9 @@ def test_decomposition_gives_one_subproblem_per_target_mesh_with_its_occluders(s
                 assert mine.query(mesh.vertices)[0].min() > reach
 
 
-def test_merge_covers_the_district_with_fewer_viewpoints_than_the_sub_covers(serial):
+def test_merge_covers_the_district_with_fewer_viewpoints_than_the_sub_covers(serial, recheck_coverage):
     _, plan = serial
+    recheck_coverage(plan)  # samples, pieces and faces of every building kept through the merge
     d = plan.info["district"]
     assert d["all_subproblems_met"] and plan.coverage.met
     assert d["merged_viewpoints"] <= d["pooled_viewpoints"] == sum(t["chosen"] for t in d["targets"])

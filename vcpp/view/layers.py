@@ -69,8 +69,13 @@ def read_layers(plan_dir: Path) -> Layers:
     cam = record.camera
     depth = float(np.clip(FRUSTUM_SHARE * diagonal, cam.depth_min_m, cam.depth_max_m))
     summary = _summary(raw, counts, gamma, len(paths), platform)
-    return Layers(targets=targets, obstacles=obstacles, patches_m=record.patches.triangles_m,
-                  patch_class=coverage_class(counts, gamma),
+    surface, classes = record.patches.surface, coverage_class(counts, gamma)
+    if surface is not None:  # draw the pieces of the target surface each patch stands for
+        drawn, classes = surface.triangles_m, classes[surface.patch]
+    else:
+        drawn = record.patches.triangles_m
+    return Layers(targets=targets, obstacles=obstacles, patches_m=drawn,
+                  patch_class=classes,
                   frustums_m=frustums(record.viewpoints.positions_m, record.viewpoints.rotations, cam, depth),
                   positions_m=record.viewpoints.positions_m, paths_m=tuple(paths),
                   path_names=tuple(names), homes_m=homes, summary=summary)

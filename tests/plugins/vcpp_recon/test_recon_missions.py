@@ -19,7 +19,7 @@ from vcpp.pipeline import make_stage, run
 from vcpp.plugins import load_plugins
 
 MISSIONS = Path(__file__).resolve().parents[3] / "missions"
-VERDICTS = {"50_box_reconstruction_check.toml": "PASSED in 5/5",
+VERDICTS = {"50_box_reconstruction_check.toml": "FAILED (passed in 0/5)",
             "51_box_minimal_plan_check.toml": "FAILED (passed in 0/5)",
             "52_box_connected_plan_check.toml": "FAILED (passed in 0/5)"}
 GLOG_LINE = re.compile(r"^[IWEF]\d{8} |Failed to create any sparse model|sparse model", re.M)
@@ -67,8 +67,8 @@ def test_the_recon_verdict_is_the_one_the_mission_states_in_all_five_seeds(missi
     assert verdict in (MISSIONS / mission).read_text()  # the comment says what the check says
     assert done.returncode == (0 if verdict.startswith("PASSED") else 1)
     assert report["passed"] == verdict.startswith("PASSED")
-    if mission.startswith("50"):  # one model of all 16, every camera placed
-        assert all(r["registered"] == r["placed"] == 16 and r["models"] == 1 for r in runs)
+    if mission.startswith("50"):  # one model of 15 of the 17 views (the real-surface plan), all placed
+        assert all(r["registered"] == r["placed"] == 15 and r["models"] == 1 for r in runs)
         assert all(r["recall"] > 0.7 for r in runs)
     elif mission.startswith("51"):  # nothing reconstructs
         assert all(r["registered"] == 0 for r in runs)

@@ -72,7 +72,7 @@ def test_the_recon_verdict_is_the_one_the_mission_states_in_all_five_seeds(missi
         assert all(r["recall"] > 0.7 for r in runs)
     elif mission.startswith("51"):  # nothing reconstructs
         assert all(r["registered"] == 0 for r in runs)
-    else:  # connected: everything registers and is placed; too few tracks for the recall
-        assert all(r["registered"] == r["placed"] == 18 and r["models"] == 1 for r in runs)
-        assert all(0.35 < r["recall"] < 0.5 for r in runs)
+    else:  # connected, on the real-surface plan's 14 views: 8 register, in two models
+        assert all(r["registered"] == 8 and r["models"] == 2 for r in runs)
+        assert all(r["recall"] < 0.5 for r in runs)
     assert not GLOG_LINE.search(done.stdout + done.stderr), done.stdout + done.stderr  # COLMAP's log

@@ -91,7 +91,9 @@ def check_glb(plan_dir: Path):
     glb = trimesh.load(plan_dir / "plan.glb")
     doc = json.loads((plan_dir / "plan.json").read_text())
     faces = sum(len(g.faces) for name, g in glb.geometry.items() if name.startswith("patches_"))
-    assert faces == doc["coverage"]["patches"]
+    with np.load(plan_dir / "scene" / "patches.npz") as arrays:  # the pieces of the real surface
+        pieces = len(arrays["surface_patch"]) if "surface_patch" in arrays else doc["coverage"]["patches"]
+    assert faces == pieces
     assert {"target", "frustums", "home", "path_1"} <= set(glb.geometry)
     assert len(glb.geometry["frustums"].vertices) == 16 * len(doc["viewpoints"])  # 8 edges each
 

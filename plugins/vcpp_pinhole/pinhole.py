@@ -47,7 +47,7 @@ class PinholeVisibility(StageBase):
         backend: Literal["jit", "numpy"] = "jit"
         """compiled (numba) kernels or the plain-numpy reference"""
         chunk_pairs: int = 4_000_000
-        """camera-patch pairs tested per block (bounds memory use)"""
+        """viewpoint-point pairs held at once (bounds memory use): found by the jit scan, tested by numpy"""
 
         def __post_init__(self) -> None:
             if self.chunk_pairs < 1000:

@@ -30,17 +30,24 @@ class BlockTree:
         self.order = np.argsort(key, kind="stable").astype(np.int32)
         self.points = np.ascontiguousarray(points_m[self.order], float)
         self.normals = np.ascontiguousarray(normals[self.order], float)
-        self.levels = [block_bounds(self.points, self.normals, BLOCK)]
-        size = BLOCK
-        while len(self.levels[-1]) > FAN:
-            size *= FAN
-            self.levels.append(block_bounds(self.points, self.normals, size))
+        sizes = [BLOCK]
+        while -(-len(self.points) // sizes[-1]) > FAN:
+            sizes.append(sizes[-1] * FAN)
+        self.levels = level_bounds(self.points, self.normals, sizes)
 
 
-def block_bounds(points: np.ndarray, normals: np.ndarray, size: int) -> np.ndarray:
-    """(b, 9) for each run of ``size`` points: sphere centre (3), radius, normal-cone axis (3),
-    cone half-angle (rad), lowest p . axis over its points."""
-    starts = np.arange(0, len(points), size)
+def level_bounds(points: np.ndarray, normals: np.ndarray, sizes: list[int]) -> list[np.ndarray]:
+    """``block_bounds`` for each run size at once, over the points repeated once per size (a
+    dozen numpy calls in all instead of a dozen per level: their overhead dominates here)."""
+    n = len(points)
+    starts = np.concatenate([np.arange(0, n, size) + k * n for k, size in enumerate(sizes)])
+    rows = block_bounds(np.tile(points, (len(sizes), 1)), np.tile(normals, (len(sizes), 1)), starts)
+    return np.split(rows, np.cumsum([-(-n // size) for size in sizes])[:-1])
+
+
+def block_bounds(points: np.ndarray, normals: np.ndarray, starts: np.ndarray) -> np.ndarray:
+    """(b, 9) for each run of points from ``starts[b]`` to the next start: sphere centre (3),
+    radius, normal-cone axis (3), cone half-angle (rad), lowest p . axis over its points."""
     run = np.repeat(np.arange(len(starts)), np.diff(np.append(starts, len(points))))
     out = np.empty((len(starts), ROWS))
     out[:, :3] = 0.5 * (np.minimum.reduceat(points, starts) + np.maximum.reduceat(points, starts))

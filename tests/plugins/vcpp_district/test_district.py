@@ -138,3 +138,36 @@ def test_unreachable_scheduler_is_one_clear_error(serial):
     mission, _ = serial
     with pytest.raises(InputFileError, match="no Dask scheduler answers there"):
         plan_district(mission, scheduler=f"tcp://127.0.0.1:{_free_port()}")
+
+
+def _mission_file(tmp_path) -> Path:
+    lines = ["seed = 7", "[target]", 'name = "osm"', f'file = "{HELSINKI}"', f"bbox_latlon_deg = {BBOX}",
+             "[camera]", "width_px = 3000", "height_px = 2000", "focal_35mm_mm = 20.0", "depth_min_m = 2.0",
+             "depth_max_m = 30.0", "max_incidence_deg = 75.0", "[requirement]", "ratio = 0.9",
+             "[patches]", 'name = "uniform"', "target_patches = 200", "[sampler]", 'name = "offset"',
+             "distance_m = 10.0", "[platform]", 'name = "multirotor"', "clearance_m = 3.0", "min_altitude_m = 3.0"]
+    path = tmp_path / "district.toml"
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+@pytest.mark.slow
+def test_district_command_writes_the_plan_and_reports_buildings_done(serial, tmp_path):
+    _, plan = serial
+    out = tmp_path / "out"
+    run = subprocess.run([sys.executable, "-m", "vcpp.cli", "district", str(_mission_file(tmp_path)), "-o", str(out),
+                          "--scheduler", "serial"], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr[-2000:]
+    n = plan.info["district"]["subproblems"]
+    assert [line.split(" (")[0] for line in run.stderr.splitlines() if line.startswith("district: ")] == \
+        [f"district: {k}/{n} buildings done" for k in range(1, n + 1)]
+    assert (out / "plan.json").is_file() and f"district: {n} sub-problems on serial" in run.stdout
+
+
+def test_district_command_with_no_scheduler_there_is_one_line_and_exit_2(tmp_path):
+    out = tmp_path / "out"
+    run = subprocess.run([sys.executable, "-m", "vcpp.cli", "district", str(_mission_file(tmp_path)), "-o", str(out),
+                          "--scheduler", f"tcp://127.0.0.1:{_free_port()}", "--quiet"],
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 2 and "no Dask scheduler answers there" in run.stderr
+    assert len(run.stderr.strip().splitlines()) == 1 and not out.exists()

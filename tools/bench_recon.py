@@ -79,8 +79,8 @@ def run_once(args) -> dict:
 
 
 def run_mission(path: Path, overrides: dict | None = None) -> dict:
-    """Plan the mission and run its checks as `vcpp plan` does (the recon check's options
-    changed by ``overrides``); the recon check's record."""
+    """Plan the mission and run its recon check as `vcpp plan` does (its options changed by
+    ``overrides``); the check's record."""
     import dataclasses
 
     from vcpp.model.mission import load_mission
@@ -89,15 +89,14 @@ def run_mission(path: Path, overrides: dict | None = None) -> dict:
 
     plugins = load_plugins()
     mission = load_mission(path)
-    if overrides:
-        checks = tuple(dataclasses.replace(c, options={**c.options, **overrides}) if c.name == "recon" else c
-                       for c in mission.checks)
-        mission = dataclasses.replace(mission, checks=checks)
+    checks = tuple(dataclasses.replace(c, options={**c.options, **(overrides or {})})
+                   for c in mission.checks if c.name == "recon")  # the other checks are not timed
+    mission = dataclasses.replace(mission, checks=checks)
     with tempfile.TemporaryDirectory() as tmp:
         plan = run(mission, plugins)
         write_outputs(plan, Path(tmp), plugins)
         cpu0, wall0 = os.times(), time.perf_counter()
-        (report,) = [r for r in run_checks(plan, Path(tmp), plugins, context(mission)) if r.checker == "recon"]
+        (report,) = run_checks(plan, Path(tmp), plugins, context(mission))
         wall, cpu1 = time.perf_counter() - wall0, os.times()
     return {"mission": path.name, "overrides": overrides or {}, **record(report, wall, (cpu1.user - cpu0.user) + (cpu1.system - cpu0.system))}
 

@@ -79,7 +79,7 @@ def build_setup(scene: Scene, o, ctx: StageContext | None) -> ArmSetup:
     """Load the robot, place the cell, check the home pose (every error names the option)."""
     resolve = (lambda s: ctx.resolve(s)) if ctx is not None else (lambda s: Path(s).expanduser())
     world_base = base_pose(o.base_xyz_m, o.base_yaw_deg)
-    cell = cell_from_scene(scene, world_base, o.sensor_box_m)
+    cell = cell_from_scene(scene, world_base, o.sensor_box_m, tuple(o.sensor_box_center_m) or None)
     table = turntable_for(cell, limit_deg=o.turntable_limit_deg, velocity_rad_s=o.turntable_speed_rad_s,
                           acceleration_rad_s2=o.turntable_acceleration_rad_s2,
                           jerk_rad_s3=o.turntable_jerk_rad_s3) if o.turntable else None
@@ -101,7 +101,8 @@ def build_setup(scene: Scene, o, ctx: StageContext | None) -> ArmSetup:
     planner = MotionPlanner(checker, limits, rng, step_rad=np.deg2rad(o.check_step_deg),
                             rrt_timeout_s=o.rrt_timeout_s)
     rule = ClusterRule(cluster_size=o.cluster_size, equal_clusters=o.equal_clusters,
-                       roll_step_deg=o.roll_step_deg, angle_samples=o.angle_samples)
+                       roll_step_deg=o.roll_step_deg, angle_samples=o.angle_samples,
+                       ik_per_angle=o.ik_per_angle)
     return ArmSetup(arm=arm, cell=cell, checker=checker, ik=ik, limits=limits, planner=planner, home=home,
                     rule=rule, rng=rng, world_base=world_base, options=o, with_context=ctx is not None)
 

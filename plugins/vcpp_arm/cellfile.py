@@ -33,6 +33,7 @@ def describe_cell(setup) -> dict:
         "table": {"center_xy_m": list(cell.table_center_xy_m), "radius_m": cell.table_radius_m,
                   "height_m": cell.table_height_m},
         "ground_z_m": cell.ground_z_m, "sensor_box_m": list(cell.sensor_box_m),
+        "sensor_box_center_m": None if cell.sensor_box_center_m is None else list(cell.sensor_box_center_m),
         "turntable": None if tt is None else {
             "axis_xy_m": list(tt.axis_xy_m), "top_z_m": tt.top_z_m, "limit_rad": tt.limit_rad,
             "velocity_rad_s": tt.velocity_rad_s, "acceleration_rad_s2": tt.acceleration_rad_s2,
@@ -70,11 +71,16 @@ def read_cell(plan_dir: Path) -> tuple[CollisionChecker, Limits, dict]:
     cell = Cell(part=_mesh(doc["part"]), table_center_xy_m=tuple(doc["table"]["center_xy_m"]),
                 table_radius_m=doc["table"]["radius_m"], table_height_m=doc["table"]["height_m"],
                 obstacles=tuple(_mesh(m) for m in doc["obstacles"]), ground_z_m=doc["ground_z_m"],
-                sensor_box_m=tuple(doc["sensor_box_m"]))
+                sensor_box_m=tuple(doc["sensor_box_m"]),
+                sensor_box_center_m=_triple(doc.get("sensor_box_center_m")))
     checker = CollisionChecker(arm, cell, margin_m=doc["margin_m"], self_margin_m=doc["self_margin_m"])
     limits = Limits(velocity=np.array(doc["velocity_rad_s"]), acceleration=np.array(doc["acceleration_rad_s2"]),
                     jerk=np.array(doc["jerk_rad_s3"]))
     return checker, limits, doc
+
+
+def _triple(values) -> tuple[float, float, float] | None:
+    return None if values is None else tuple(float(v) for v in values)
 
 
 def _hull(mesh: trimesh.Trimesh | None) -> dict | None:

@@ -24,7 +24,8 @@ def table_of(scene: Scene) -> dict | None:
     return dict(info) if info else None
 
 
-def cell_from_scene(scene: Scene, world_base: np.ndarray, sensor_box_m: tuple[float, float, float]) -> Cell:
+def cell_from_scene(scene: Scene, world_base: np.ndarray, sensor_box_m: tuple[float, float, float],
+                    sensor_box_center_m: tuple[float, float, float] | None = None) -> Cell:
     """Part = all targets; table = the described cylinder (else every obstacle as a hull)."""
     to_base = np.linalg.inv(world_base)
     part = scene.target.copy()
@@ -39,11 +40,13 @@ def cell_from_scene(scene: Scene, world_base: np.ndarray, sensor_box_m: tuple[fl
         obstacles.append(m)
     ground = None if scene.ground_z_m is None else scene.ground_z_m - world_base[2, 3]
     if table is None:
-        return Cell(part=part, obstacles=tuple(obstacles), ground_z_m=ground, sensor_box_m=sensor_box_m)
+        return Cell(part=part, obstacles=tuple(obstacles), ground_z_m=ground, sensor_box_m=sensor_box_m,
+                    sensor_box_center_m=sensor_box_center_m)
     centre = (to_base @ np.array([*table["center_xy_m"], 0.0, 1.0]))[:2]
     return Cell(part=part, table_center_xy_m=(float(centre[0]), float(centre[1])),
                 table_radius_m=float(table["radius_m"]), table_height_m=float(table["height_m"]) - world_base[2, 3],
-                obstacles=tuple(obstacles), ground_z_m=ground, sensor_box_m=sensor_box_m)
+                obstacles=tuple(obstacles), ground_z_m=ground, sensor_box_m=sensor_box_m,
+                    sensor_box_center_m=sensor_box_center_m)
 
 
 def turntable_for(cell: Cell, *, limit_deg: float, velocity_rad_s: float, acceleration_rad_s2: float,

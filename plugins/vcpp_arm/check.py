@@ -58,10 +58,15 @@ class ArmTrajectoryChecker(StageBase):
         if res.first_collision_s is not None:
             pairs = ", ".join(f"{a}/{b}" for a, b in res.colliding_pairs[:3])
             lines.append(f"COLLISION at t={res.first_collision_s:.4f} s ({pairs})")
+        if res.min_clearance_m is not None:
+            lines.append(f"closest approach {1000 * res.min_clearance_m:.1f} mm at t={res.min_clearance_s:.3f} s "
+                         f"({'/'.join(res.min_clearance_pair)})")
         lines += [f"LIMIT {v}" for v in res.violations[:10]]
         lines.append("PASS" if res.passed else "FAIL")
         metrics = {"samples": res.samples, "collision_checks": res.collision_checks,
                    "first_collision_s": res.first_collision_s,
                    "colliding_pairs": [list(p) for p in res.colliding_pairs],
-                   "worst_ratio": res.worst_ratio, "violations": res.violations, "cycle_s": doc.get("cycle_s")}
+                   "worst_ratio": res.worst_ratio,
+                   "min_clearance_m": res.min_clearance_m, "min_clearance_s": res.min_clearance_s,
+                   "min_clearance_pair": list(res.min_clearance_pair or ()), "violations": res.violations, "cycle_s": doc.get("cycle_s")}
         return CheckReport(checker=self.name, passed=res.passed, metrics=metrics, lines=tuple(lines))

@@ -20,6 +20,9 @@ class Cell:
     table_*       : the table (or turntable) cylinder under the part; radius 0 = no table
     obstacles     : more meshes (convex hulls) that do not move
     ground_z_m    : floor height (None: no floor)
+    sensor_box_m  : the scanner's collision box, mounted as the sensor frame is (the tool's tilt
+                    and offset on the flange); ``sensor_box_center_m`` is its centre in the sensor
+                    frame (None: the box lies behind the optical origin, its front face there)
     """
     part: trimesh.Trimesh | None
     table_center_xy_m: tuple[float, float] = (0.0, 0.0)
@@ -28,6 +31,7 @@ class Cell:
     obstacles: tuple[trimesh.Trimesh, ...] = ()
     ground_z_m: float | None = 0.0
     sensor_box_m: tuple[float, float, float] = (0.16, 0.10, 0.26)
+    sensor_box_center_m: tuple[float, float, float] | None = None
     extra: dict = field(default_factory=dict)
 
 
@@ -80,9 +84,26 @@ class CollisionChecker:
         arm = self.arm
         frame = arm.model.frames[arm.flange_id]
         sx, sy, sz = self.cell.sensor_box_m
-        local = frame.placement.homogeneous @ homogeneous(np.eye(3), [0.0, 0.0, sz / 2])
+        local = frame.placement.homogeneous @ self.sensor_box_in_flange()
         obj = pin.GeometryObject(SCANNER, frame.parentJoint, se3(local), coal.Box(sx, sy, sz))
         self.geom.addGeometryObject(obj)
+
+    def sensor_box_in_flange(self) -> np.ndarray:
+        """(4, 4) pose of the scanner box centre in the flange frame (tilted with the tool)."""
+        centre = self.cell.sensor_box_center_m
+        if centre is None:
+            centre = (0.0, 0.0, -self.cell.sensor_box_m[2] / 2)
+        return self.arm.tool @ homogeneous(np.eye(3), np.asarray(centre, float))
+
+    def clearance(self, q: np.ndarray) -> tuple[float, tuple[str, str]]:
+        """Smallest distance (m) over the checked pairs at ``q`` (margins not subtracted; <= 0
+        in contact) and the pair's names."""
+        pin.computeDistances(self.arm.model, self.data, self.geom, self.gdata, self.arm.full(q))
+        dist = [r.min_distance for r in self.gdata.distanceResults]
+        k = int(np.argmin(dist))
+        pair = self.geom.collisionPairs[k]
+        names = self.geom.geometryObjects
+        return float(dist[k]), (names[pair.first].name, names[pair.second].name)
 
     def _add_environment(self) -> list[int]:
         cell, ids = self.cell, []

@@ -16,11 +16,15 @@ class ClusterRule:
     """How a cluster is built. ``cluster_size``: configurations kept per viewpoint;
     ``equal_clusters``: drop viewpoints with fewer; ``roll_step_deg``: rotation about the optical
     axis tried when roll 0 fails (0 and 180 first: a centred rectangular image keeps its footprint);
-    ``angle_samples``: turntable angles drawn per roll."""
+    ``angle_samples``: turntable angles drawn per roll. On a fixed table the cluster is the
+    ``cluster_size`` joint vectors quickest from home among every IK solution (all branches and
+    turns); on the turntable it is ``cluster_size`` table angles with ``ik_per_angle`` such joint
+    vectors each."""
     cluster_size: int = 1
     equal_clusters: bool = True
     roll_step_deg: float = 30.0
     angle_samples: int = 24
+    ik_per_angle: int = 1
 
 
 def roll_sequence_rad(step_deg: float) -> list[float]:
@@ -48,27 +52,40 @@ def realise(pose_base: np.ndarray, ik: ArmIK, checker: CollisionChecker, limits:
         if arm.turntable is None:
             found = _free(ik.solve_sensor(rolled, rng), checker)
             found = _nearest(found, home, limits, rule.cluster_size)
+            count = len(found)
         else:
-            found = _turntable(rolled, ik, checker, rule, rng)
-        if len(found) >= (rule.cluster_size if rule.equal_clusters else 1):
+            found = _turntable(rolled, ik, checker, limits, home, rule, rng)
+            count = len(np.unique(found[:, -1]))  # table angles
+        if len(found) and count >= (rule.cluster_size if rule.equal_clusters else 1):
             return found, float(roll)
     return np.zeros((0, arm.model.nq)), 0.0
 
 
-def _turntable(pose: np.ndarray, ik: ArmIK, checker: CollisionChecker, rule: ClusterRule,
-               rng: np.random.Generator) -> np.ndarray:
+def _turntable(pose: np.ndarray, ik: ArmIK, checker: CollisionChecker, limits: Limits, home: np.ndarray,
+               rule: ClusterRule, rng: np.random.Generator) -> np.ndarray:
+    """``ik_per_angle`` free joint vectors (quickest from home) at each of up to ``cluster_size``
+    sampled table angles (few per angle spread the cluster over the table)."""
     arm = checker.arm
     limit = arm.turntable.limit_rad
     out: list[np.ndarray] = []
+    angles = 0
     for theta in rng.uniform(-limit, limit, size=rule.angle_samples):
         world = arm.turntable_pose(theta) @ pose
         sols = ik.solve_sensor(world, rng)
-        for q in rng.permutation(sols) if len(sols) else []:
-            full = np.append(q, theta)
-            if checker.free(full):
-                out.append(full)
-                break  # one branch per angle spreads the cluster over the table
-        if len(out) >= rule.cluster_size:
+        full = np.array([np.append(q, theta) for q in sols]).reshape(-1, arm.model.nq)
+        if not len(full):
+            continue
+        order = np.argsort(segment_lower_bound_s(home[None, :], full, limits), kind="stable")
+        picked = []
+        for q in full[order]:
+            if checker.free(q):
+                picked.append(q)
+                if len(picked) >= rule.ik_per_angle:
+                    break
+        if picked:
+            out += picked
+            angles += 1
+        if angles >= rule.cluster_size:
             break
     return np.array(out).reshape(-1, arm.model.nq)
 

@@ -1,4 +1,5 @@
-"""All IK solutions of a sensor pose within joint limits: analytic when the arm allows, else numeric."""
+"""All IK solutions of a sensor pose within joint limits (every turn of multi-turn joints): analytic when
+the arm allows, else numeric."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -27,6 +28,8 @@ class ArmIK:
         self.lower = arm.lower_rad[: arm.n_arm]
         self.upper = arm.upper_rad[: arm.n_arm]
         self.tool_inv = np.linalg.inv(arm.tool)
+        self.revolute = np.array([arm.model.joints[i].shortname().startswith("JointModelR")
+                                  for i in range(1, arm.n_arm + 1)], bool)
         self.payload_kg = payload_kg
         self.calibrated = _load_calibration(calibration, arm) if calibration else None
 
@@ -46,13 +49,11 @@ class ArmIK:
 
     def solve_flange(self, flange_pose: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         if self.geometry is not None:
-            raw = ik_analytic.solve(self.geometry, flange_pose)
-            sols = [s for s in (self._into_limits(r) for r in raw) if s is not None]
-            sols = np.array(sols).reshape(-1, self.arm.n_arm)
+            sols = self.all_turns(ik_analytic.solve(self.geometry, flange_pose))
         else:
-            sols = ik_numeric.solve_restarts(
+            sols = self.all_turns(ik_numeric.solve_restarts(
                 self.arm.flange_pose, flange_pose, self.lower, self.upper, rng,
-                restarts=self.restarts, jacobian=self._jacobian)
+                restarts=self.restarts, jacobian=self._jacobian))
         if self.calibrated is not None and len(sols):
             sols = self._refine(flange_pose, sols)
         return sols
@@ -65,14 +66,31 @@ class ArmIK:
                 out.append(q)
         return np.array(out).reshape(-1, self.arm.n_arm)
 
-    def _into_limits(self, q: np.ndarray) -> np.ndarray | None:
-        """Shift each angle by whole turns into its range (nearest to zero); None if impossible."""
-        k_lo = np.ceil((self.lower - q - 1e-9) / TWO_PI)
-        k_hi = np.floor((self.upper - q + 1e-9) / TWO_PI)
-        if np.any(k_lo > k_hi):
-            return None
-        k = np.minimum(np.maximum(0.0, k_lo), k_hi)
-        return np.minimum(np.maximum(q + k * TWO_PI, self.lower), self.upper)
+    def all_turns(self, raw: np.ndarray) -> np.ndarray:
+        """(k, n_arm) every joint vector within limits that equals a row of ``raw`` modulo whole
+        turns of its revolute joints (joints 4 and 6 of an IRB 4600 reach +-400 deg: up to 3 each),
+        without duplicates."""
+        out: list[np.ndarray] = []
+        for q in np.atleast_2d(raw):
+            for cand in self._turns_of(q):
+                if not any(np.max(np.abs(cand - f)) < 1e-6 for f in out):
+                    out.append(cand)
+        return np.array(out).reshape(-1, self.arm.n_arm)
+
+    def _turns_of(self, q: np.ndarray) -> list[np.ndarray]:
+        choices = []
+        for j, x in enumerate(q):
+            if not self.revolute[j]:
+                ok = self.lower[j] - 1e-9 <= x <= self.upper[j] + 1e-9
+                choices.append([x] if ok else [])
+                continue
+            k_lo = np.ceil((self.lower[j] - x - 1e-9) / TWO_PI)
+            k_hi = np.floor((self.upper[j] - x + 1e-9) / TWO_PI)
+            choices.append([x + k * TWO_PI for k in np.arange(k_lo, k_hi + 1)])
+        if any(not c for c in choices):
+            return []
+        grid = np.array(np.meshgrid(*choices, indexing="ij")).reshape(len(q), -1).T
+        return list(np.clip(grid, self.lower, self.upper))
 
     def _jacobian(self, q: np.ndarray) -> np.ndarray:
         import pinocchio as pin

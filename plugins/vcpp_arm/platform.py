@@ -40,6 +40,7 @@ class ArmPlatform(StageBase):
         tool_xyz_m: tuple[float, float, float] = (0.0, 0.0, 0.26)   # flange -> sensor centre
         tool_rpy_deg: tuple[float, float, float] = (0.0, 0.0, 0.0)
         sensor_box_m: tuple[float, float, float] = (0.16, 0.10, 0.26)
+        sensor_box_center_m: tuple[float, ...] = ()  # in the sensor frame; empty: behind the optics
         home_deg: tuple[float, ...] = ()     # empty: bundled arm (0,0,0,0,30,0), else zeros
         acceleration_rad_s2: tuple[float, ...] = ()   # empty: 2 x velocity limit
         jerk_rad_s3: tuple[float, ...] = ()           # empty: 10 x acceleration
@@ -51,7 +52,8 @@ class ArmPlatform(StageBase):
         ik: Literal["auto", "numeric"] = "auto"
         ik_restarts: int = 16
         roll_step_deg: float = 30.0
-        cluster_size: int = 1
+        cluster_size: int = 1               # fixed table: joint vectors; turntable: table angles
+        ik_per_angle: int = 1               # turntable: joint vectors per table angle
         equal_clusters: bool = True
         turntable: bool = False
         turntable_speed_rad_s: float = 6.98
@@ -76,11 +78,13 @@ class ArmPlatform(StageBase):
             for key in ("margin_m", "self_margin_m", "inspection_s", "payload_kg", "roll_step_deg"):
                 if getattr(self, key) < 0:
                     raise ValueError(f"{key}: must be >= 0, got {getattr(self, key)}")
-            for key in ("cluster_size", "ik_restarts", "angle_samples"):
+            for key in ("cluster_size", "ik_restarts", "angle_samples", "ik_per_angle"):
                 if getattr(self, key) < 1:
                     raise ValueError(f"{key}: must be >= 1, got {getattr(self, key)}")
             if any(v <= 0 for v in self.acceleration_rad_s2 + self.jerk_rad_s3):
                 raise ValueError("acceleration_rad_s2/jerk_rad_s3: limits must be positive")
+            if len(self.sensor_box_center_m) not in (0, 3):
+                raise ValueError(f"sensor_box_center_m: give x, y, z (m), got {list(self.sensor_box_center_m)}")
             if min(self.sensor_box_m) < 0:
                 raise ValueError(f"sensor_box_m: sizes must be >= 0, got {list(self.sensor_box_m)}")
 

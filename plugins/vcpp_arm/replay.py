@@ -17,6 +17,9 @@ class ReplayResult:
     colliding_pairs: list = field(default_factory=list)
     worst_ratio: dict = field(default_factory=dict)      # quantity -> max |value| / limit
     violations: list = field(default_factory=list)       # one line each
+    min_clearance_m: float | None = None                 # smallest pair distance over the samples
+    min_clearance_s: float | None = None
+    min_clearance_pair: tuple[str, str] | None = None
 
     @property
     def passed(self) -> bool:
@@ -52,7 +55,16 @@ def replay(checker: CollisionChecker, limits: Limits, t: np.ndarray, q: np.ndarr
             res.violations.append(f"{name} of {arm.joint_names[j]} at t={times[k]:.4f} s is "
                                   f"{values[k, j]:.6g} (limit {lim[j]:.6g})")
     _collisions(res, checker, t, q, step_rad)
+    _clearance(res, checker, t, q)
     return res
+
+
+def _clearance(res: ReplayResult, checker: CollisionChecker, t, q) -> None:
+    """The closest approach of any checked pair (robot/cell and robot/robot, scanner included)."""
+    for k in range(len(t)):
+        gap, pair = checker.clearance(q[k])
+        if res.min_clearance_m is None or gap < res.min_clearance_m:
+            res.min_clearance_m, res.min_clearance_s, res.min_clearance_pair = gap, float(t[k]), pair
 
 
 def _limit(res, key, excess, lim, text, t, tol):

@@ -57,3 +57,38 @@ def test_segment_check_finds_a_collision_between_free_ends(checker, blocked_pair
     # and the colliding point is really on the segment
     hits = [t for t in np.linspace(0, 1, 401) if not checker.free(qa + t * (qb - qa))]
     assert hits and 0 < hits[0] < 1
+
+
+def test_sensor_box_is_mounted_tilted_as_declared(checker):
+    """The scanner box follows the tool's 30 deg tilt and offset: its long axis is the optical
+    axis and its front face is at the optical origin, in the flange frame and in the world."""
+    arm = checker.arm
+    k = next(i for i, o in enumerate(checker.geom.geometryObjects) if o.name == "sensor_body")
+    obj = checker.geom.geometryObjects[k]
+    flange_placement = arm.model.frames[arm.flange_id].placement.homogeneous
+    in_flange = np.linalg.inv(flange_placement) @ obj.placement.homogeneous
+    tilt_deg = np.degrees(np.arccos(np.clip(in_flange[2, 2], -1, 1)))
+    assert abs(tilt_deg - 30.0) < 1e-9
+    sz = checker.cell.sensor_box_m[2]
+    front = in_flange[:3, 3] + in_flange[:3, 2] * sz / 2
+    assert np.allclose(front, arm.tool[:3, 3], atol=1e-12)
+    q = np.array([0.2, 0.3, -0.2, 0.5, 0.9, -0.4])
+    import pinocchio as pin
+
+    pin.framesForwardKinematics(arm.model, checker.data, arm.full(q))
+    pin.updateGeometryPlacements(arm.model, checker.data, checker.geom, checker.gdata)
+    world_box = checker.gdata.oMg[k].homogeneous
+    sensor = arm.sensor_pose(q)
+    assert np.allclose(world_box[:3, :3], sensor[:3, :3], atol=1e-12)
+    assert np.allclose(world_box[:3, 3], sensor[:3, 3] - sensor[:3, 2] * sz / 2, atol=1e-12)
+
+
+def test_clearance_is_the_gap_to_the_nearest_obstacle(cell_arm):
+    flange_x = cell_arm.flange_pose(HOME)[:3, 3]
+    post = trimesh.creation.box(extents=(0.1, 0.1, 2.0))
+    post.apply_translation([0.6, 0.09 + 0.05 + 0.03, 1.0])  # 3 cm beside the forearm tube
+    cell = Cell(part=None, obstacles=(post,), ground_z_m=None)
+    gap, pair = CollisionChecker(cell_arm, cell, margin_m=0.0).clearance(HOME)
+    assert flange_x[2] > 1.5
+    assert "obstacle_0" in pair
+    assert 0.025 < gap < 0.0301

@@ -47,11 +47,12 @@ def test_branch_counts_on_known_poses(arm):
     assert len(ik_analytic.solve(ik.geometry, far)) == 4
     # out of reach -> none
     assert len(ik_analytic.solve(ik.geometry, homogeneous(np.eye(3), [4.0, 0.0, 1.0]))) == 0
-    # looking straight down 1.24 m in front: joint limits keep 2 of the 4 reachable branches
+    # looking straight down 1.24 m in front: joint limits keep 2 of the 4 reachable branches, each
+    # with 2 (joint 4 at +-180 deg) or 3 (at 0, +-360) turns of joint 4 x 2 of joint 6: 12 vectors
     down = homogeneous(np.diag([1.0, -1.0, -1.0]), [1.24, 0.0, 1.63])
     sols = ik.solve_flange(down, np.random.default_rng(0))
-    assert len(sols) == 2
-    assert sorted(np.degrees(sols[:, 4]).round(1)) == [-103.0, 103.0]
+    assert len(sols) == 12
+    assert sorted(set(np.degrees(sols[:, 4]).round(1))) == [-103.0, 103.0]
 
 
 def test_wrist_singularity_still_solves(arm):
@@ -110,3 +111,23 @@ def test_numeric_ik_agrees_with_analytic_on_the_irb4600(arm):
     for s in n:
         d = np.abs(np.mod(a - s + np.pi, 2 * np.pi) - np.pi).max(axis=1)
         assert d.min() < 1e-5
+
+
+def test_every_joint_vector_within_limits_equals_brute_force_numeric_ik(arm):
+    """All turns of joints 4 and 6 (+-400 deg) are solutions: the analytic set (branches x turns)
+    equals what damped least squares finds from many uniform seeds, vector for vector."""
+    ik = ArmIK(arm)
+    rng = np.random.default_rng(11)
+    from vcpp_arm import ik_numeric
+
+    for _ in range(3):
+        q = rng.uniform(arm.lower_rad, arm.upper_rad)
+        target = arm.flange_pose(q)
+        sols = ik.solve_flange(target, rng)
+        brute = ik_numeric.solve_restarts(arm.flange_pose, target, ik.lower, ik.upper, rng,
+                                          restarts=1500, jacobian=ik._jacobian)
+        assert len(sols) > 8  # more than the 8 branches: the other turns are offered
+        assert len(brute) == len(sols)
+        for s in brute:
+            assert np.min(np.max(np.abs(sols - s), axis=1)) < 1e-5
+        assert np.min(np.max(np.abs(sols - q), axis=1)) < 1e-6

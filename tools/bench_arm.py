@@ -32,30 +32,38 @@ from vcpp.stages import CoverProblem, SamplingProblem, StageContext, tour_time_s
 ROOT = Path(__file__).resolve().parents[1]
 MESHES = ROOT.parent / "shared" / "data" / "meshes"
 FANDISK, BUNNY = str(MESHES / "fandisk.obj"), str(MESHES / "bunny_3k_derived.ply")
+FEATURE = str(MESHES / "featuretype.STL")
 UPRIGHT_BUNNY = (90.0, 0.0, 0.0)
 FIXED = ["ga-scp+ga-tsp", "greedy-scp+ga-tsp", "rkga-sctsp", "cover-lkh-ls"]
 TURNING = ["tsp", "greedy-scp+gtsp", "rkga-scgtsp", "cover-lkh-ls"]
-# thesis ch. 7: object 1 on a 0.7 m table, object 2 on a 0.5 m table, 0.9 m from the robot;
-# ch. 8: four objects on a 0.5 m turntable 1.6 m in front, 5 configurations per cluster, HS/LS
-# delta: 99.5 % (thesis) where some candidate set can cover the part, else 95 % (the bunnies and
-# the large fandisk leave 2-4 % of their patches unseen by every reachable, collision-free view)
+# solvers that choose among a cluster's configurations, run again on the full IK set
+FULL_IK = ["rkga-scgtsp", "cover-lkh-ls"]
+# thesis ch. 7 (Fig. 7.3): object 1 0.24 x 0.47 x 0.30 m on a 0.7 m table, object 2 0.20 x 0.30 x
+# 0.30 m on a 0.5 m table, 0.9 m from the robot; ch. 8 (Fig. 8.3): objects 1-4 0.69 x 0.41 x 0.36,
+# 0.67 x 0.45 x 0.45, 0.47 x 0.69 x 0.36 and 0.22 x 0.30 x 0.30 m on a 0.5 m turntable 1.6 m in
+# front (sec. 8.4.1), HS/LS. The thesis's objects are not published: stand-ins of those bounding
+# boxes are the fandisk (ch. 7 object 1, ch. 8 object 1), the bunny (ch. 7 object 2, ch. 8 objects
+# 2 and 4) and the featuretype part (ch. 8 object 3). delta = 99.5 % (Tables 7.1 and 8.1) for
+# every case; where the candidate set cannot reach it, the largest ratio it reaches (recorded).
 CASES = {
     "fixed-fandisk": dict(file=FANDISK, size=(0.24, 0.47, 0.30), rot=(0, 0, 90), table=(0.9, 0.3, 0.7), tt=None,
                           ratio=0.995),
     "fixed-bunny": dict(file=BUNNY, size=(0.20, 0.30, 0.30), rot=UPRIGHT_BUNNY, table=(0.9, 0.3, 0.5), tt=None,
-                        ratio=0.95),
+                        ratio=0.995),
 }
+CH8_OBJECTS = (("obj1-fandisk", FANDISK, (0.69, 0.41, 0.36), (0, 0, 0)),
+               ("obj2-bunny", BUNNY, (0.67, 0.45, 0.45), UPRIGHT_BUNNY),
+               ("obj3-featuretype", FEATURE, (0.47, 0.69, 0.36), (0, 0, 0)),
+               ("obj4-bunny", BUNNY, (0.22, 0.30, 0.30), UPRIGHT_BUNNY))
 for speed, label in ((6.98, "HS"), (2.88, "LS")):
-    for name, file, size, rot, ratio in (("fandisk", FANDISK, (0.24, 0.47, 0.30), (0, 0, 90), 0.995),
-                                         ("bunny", BUNNY, (0.20, 0.30, 0.30), UPRIGHT_BUNNY, 0.95),
-                                         ("fandisk-large", FANDISK, (0.45, 0.70, 0.50), (0, 0, 90), 0.95),
-                                         ("bunny-large", BUNNY, (0.50, 0.55, 0.60), UPRIGHT_BUNNY, 0.95)):
+    for name, file, size, rot in CH8_OBJECTS:
         CASES[f"turntable-{name}-{label}"] = dict(file=file, size=size, rot=rot, table=(1.6, 0.35, 0.5), tt=speed,
-                                                  ratio=ratio)
-# the thesis's main tables first (7.2, 8.2 HS/LS, 7.3, 8.3-8.5 HS), then the other LS variants
-ORDER = ["fixed-fandisk", "turntable-fandisk-HS", "turntable-fandisk-LS", "fixed-bunny", "turntable-bunny-HS",
-         "turntable-fandisk-large-HS", "turntable-bunny-large-HS", "turntable-bunny-LS",
-         "turntable-fandisk-large-LS", "turntable-bunny-large-LS"]
+                                                  ratio=0.995)
+# the thesis's tables in order (7.2, 7.3, 8.2-8.5 HS), then the LS variants
+ORDER = ["fixed-fandisk", "fixed-bunny"] + [f"turntable-{n[0]}-HS" for n in CH8_OBJECTS] + \
+        [f"turntable-{n[0]}-LS" for n in CH8_OBJECTS]
+FIXED_CLUSTER = 8       # full IK set on the fixed table: the 8 free joint vectors quickest from home
+IK_PER_ANGLE = 2        # on the turntable: 5 table angles x 2 joint vectors (<= 4,000 nodes at 400)
 
 CAMERA = Camera.from_fov(width_px=536, height_px=371, hfov_deg=30.0, vfov_deg=21.0, depth_min_m=0.4,
                          depth_max_m=1.0, max_incidence_rad=np.radians(75.0))          # thesis Table 7.1
@@ -76,9 +84,11 @@ def prepare(plugins, case: dict, sizes: list[int], patches_n: int, seed: int, po
         "table_xy_m": [case["table"][0], 0.0], "table_radius_m": case["table"][1], "table_height_m": case["table"][2]})
     scene = target.build(ctx)
     patches = stage(plugins, "patchers", "uniform", {"target_patches": patches_n}).patch(scene, ctx)
-    platform_opts = {"tool_rpy_deg": [0.0, -30.0, 0.0], "inspection_s": 1.0}
+    platform_opts = {"tool_rpy_deg": [0.0, -30.0, 0.0], "inspection_s": 1.0,
+                     "cluster_size": FIXED_CLUSTER, "equal_clusters": False}
     if case["tt"]:
-        platform_opts |= {"turntable": True, "turntable_speed_rad_s": case["tt"], "cluster_size": 5}
+        platform_opts |= {"turntable": True, "turntable_speed_rad_s": case["tt"], "cluster_size": 5,
+                          "equal_clusters": True, "ik_per_angle": IK_PER_ANGLE}
     platform = stage(plugins, "platforms", "arm", platform_opts)
     timings["scene_s"] = time.perf_counter() - t0
     t0 = time.perf_counter()
@@ -94,8 +104,34 @@ def prepare(plugins, case: dict, sizes: list[int], patches_n: int, seed: int, po
                 timings=timings, sampled=len(pool))
 
 
+def one_ik_travel(platform, scene, cands, ctx):
+    """The travel model of the thesis's clusters, drawn from the full IK set: on the fixed table the
+    joint vector quickest from home, on the turntable the quickest at each table angle."""
+    from vcpp_arm.travel import ArmTravel
+
+    setup = platform._setup
+    keep = []
+    for c in platform.clusters(scene, cands, ctx):
+        if setup.arm.turntable is None:
+            keep.append(c[:1])
+        else:  # rows of one angle are consecutive, quickest from home first
+            first = np.r_[True, np.abs(np.diff(c[:, -1])) > 0]
+            keep.append(c[first])
+    owner = np.concatenate([np.full(len(c), i) for i, c in enumerate(keep)])
+    return ArmTravel(np.vstack(keep), owner, setup.home, setup.limits, setup.planner,
+                     inspection_s=platform.options.inspection_s, cache=setup.motion_cache)
+
+
+def reachable_ratio(vis, wanted: float) -> float:
+    """``wanted``, or the largest ratio (in 0.1 % steps) that all candidates together reach."""
+    union = Coverage.of(vis, np.arange(vis.shape[0]), Requirement(multiplicity=1, ratio=1.0)).covered_ratio
+    return wanted if union >= wanted else float(np.floor(union * 1000.0) / 1000.0)
+
+
 def run_size(plugins, prep: dict, size: int, solvers: list[str], trials: int, ga: dict, seed: int,
-             requirement: Requirement) -> dict:
+             requirement: Requirement, full_ik: list[str] = FULL_IK) -> dict:
+    """Every solver on the thesis's clusters (one IK solution per viewpoint / per table angle),
+    then the cluster-choosing solvers on the full IK set, all on the same candidates."""
     scene, platform, ctx = prep["scene"], prep["platform"], prep["ctx"]
     if len(prep["valid"]) < size:
         raise SystemExit(f"only {len(prep['valid'])} valid candidates, {size} asked")
@@ -103,40 +139,48 @@ def run_size(plugins, prep: dict, size: int, solvers: list[str], trials: int, ga
     t0 = time.perf_counter()
     vis = stage(plugins, "visibility_models", "pinhole", {}).compute(scene, prep["patches"], CAMERA, cands, ctx)
     vis_s = time.perf_counter() - t0
+    requirement = Requirement(multiplicity=1, ratio=reachable_ratio(vis, requirement.ratio))
     t0 = time.perf_counter()
-    travel = platform.travel_model(scene, cands, ctx)
+    full = platform.travel_model(scene, cands, ctx)
+    one = one_ik_travel(platform, scene, cands, ctx)
     travel_s = time.perf_counter() - t0
-    problem = CoverProblem(visibility=vis, requirement=requirement, candidates=cands, travel=travel)
-    out = {"candidates": size, "nodes": int(len(travel.node_candidate)), "visibility_s": vis_s,
-           "travel_model_s": travel_s, "ratio": requirement.ratio, "trials": trials, "ga": dict(ga), "solvers": {}}
-    for name in solvers:
-        if name not in plugins.solvers:
-            out["solvers"][name] = {"missing": True}
-            continue
-        fields = {f.name for f in dataclasses.fields(plugins.solvers.get(name).Options)}
-        opts = {k: v for k, v in ga.items() if k in fields}  # GA settings for every solver that has them
-        cycles, counts, walls = [], [], []
-        for trial in range(trials):
-            solver = stage(plugins, "solvers", name, opts)
-            tctx = StageContext(mission_dir=ROOT, rng=np.random.default_rng(seed * 1000 + trial))
-            t0 = time.perf_counter()
-            try:
-                sel = solver.solve(problem, tctx)
-            except StageError as exc:  # e.g. too few candidates for the coverage ratio
-                out["solvers"][name] = {"missing": True, "error": str(exc)}
-                break
-            walls.append(time.perf_counter() - t0)
-            cycles.append(verify(problem, travel, sel))
-            counts.append(len(sel.chosen))
-        if not cycles:
-            print(f"    {name:20s} failed: {out['solvers'][name]['error']}", flush=True)
-            continue
-        out["solvers"][name] = summary(cycles, counts, walls)
-        print(f"    {name:20s} T={out['solvers'][name]['T_avg']:.2f}+-{out['solvers'][name]['T_std']:.2f} s "
-              f"N={out['solvers'][name]['N_avg']:.1f} ({statistics.mean(walls):.1f} s/trial)", flush=True)
-    out["planned_pairs"] = int(travel.planned_pairs)
+    out = {"candidates": size, "nodes": int(len(one.node_candidate)), "nodes_full_ik": int(len(full.node_candidate)),
+           "visibility_s": vis_s, "travel_model_s": travel_s, "ratio": requirement.ratio, "trials": trials,
+           "ga": dict(ga), "solvers": {}, "solvers_full_ik": {}}
+    for key, travel, names in (("solvers", one, solvers), ("solvers_full_ik", full, full_ik)):
+        problem = CoverProblem(visibility=vis, requirement=requirement, candidates=cands, travel=travel)
+        for name in names:
+            out[key][name] = run_solver(plugins, name, problem, travel, trials, ga, seed)
+            r = out[key][name]
+            tag = "full IK " if key == "solvers_full_ik" else ""
+            if "T_avg" in r:
+                print(f"    {tag}{name:20s} T={r['T_avg']:.2f}+-{r['T_std']:.2f} s N={r['N_avg']:.1f} "
+                      f"({r['solve_s']:.1f} s/trial)", flush=True)
+            else:
+                print(f"    {tag}{name:20s} failed: {r.get('error')}", flush=True)
+    out["planned_pairs"] = int(one.planned_pairs + full.planned_pairs)
     out["motions"] = dict(platform._setup.planner.stats)
     return out
+
+
+def run_solver(plugins, name: str, problem: CoverProblem, travel, trials: int, ga: dict, seed: int) -> dict:
+    if name not in plugins.solvers:
+        return {"missing": True}
+    fields = {f.name for f in dataclasses.fields(plugins.solvers.get(name).Options)}
+    opts = {k: v for k, v in ga.items() if k in fields}  # GA settings for every solver that has them
+    cycles, counts, walls = [], [], []
+    for trial in range(trials):
+        solver = stage(plugins, "solvers", name, opts)
+        tctx = StageContext(mission_dir=ROOT, rng=np.random.default_rng(seed * 1000 + trial))
+        t0 = time.perf_counter()
+        try:
+            sel = solver.solve(problem, tctx)
+        except StageError as exc:  # e.g. too few candidates for the coverage ratio
+            return {"missing": True, "error": str(exc)}
+        walls.append(time.perf_counter() - t0)
+        cycles.append(verify(problem, travel, sel))
+        counts.append(len(sel.chosen))
+    return summary(cycles, counts, walls)
 
 
 def verify(problem: CoverProblem, travel, sel) -> float:
@@ -255,7 +299,7 @@ def run_case(plugins, name: str, args, ga: dict, results: dict) -> None:
           f"(filter {prep['timings']['filter_s']:.1f} s)", flush=True)
     for size in todo:
         print(f"  {size} candidates", flush=True)
-        r = run_size(plugins, prep, size, solvers, args.trials, ga, args.seed, requirement)
+        r = run_size(plugins, prep, size, solvers, args.trials, ga, args.seed, requirement, args.full_ik)
         r["timings"] = prep["timings"]
         r["case_wall_s"] = time.perf_counter() - t0
         done[size] = r
@@ -274,6 +318,8 @@ def main(argv=None) -> int:
     ap.add_argument("--generations", type=int, default=240)
     ap.add_argument("--solvers", nargs="*", default=None)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--full-ik", nargs="*", default=FULL_IK, help="solvers run again on the full IK set")
+    ap.add_argument("--exact-rounds", type=int, default=None, help="solvers' exact re-searches (default: theirs)")
     ap.add_argument("--pool-factor", type=float, default=2.5, help="sampled / wanted candidates")
     ap.add_argument("--ratio", type=float, default=None, help="coverage ratio (default: per case, see CASES)")
     ap.add_argument("--resume", action="store_true", help="keep the sizes --out already holds")
@@ -290,6 +336,8 @@ def main(argv=None) -> int:
         return 0
     plugins = load_plugins()
     ga = {"population": args.population, "generations": args.generations}
+    if args.exact_rounds is not None:
+        ga["exact_rounds"] = args.exact_rounds
     results = json.loads(args.out.read_text()) if args.resume and args.out and args.out.exists() else {}
     for name in sorted(args.cases, key=ORDER.index):
         run_case(plugins, name, args, ga, results)

@@ -42,8 +42,10 @@ class ArmSetup:
         return np.linalg.solve(self.world_base, homogeneous(rotation, position_m))
 
     def sensor_world(self, q: np.ndarray) -> np.ndarray:
-        """(4, 4) sensor pose in the scene frame (relative to the part when it turns)."""
-        return self.world_base @ self.arm.sensor_pose_in_part(q)
+        """(4, 4) sensor pose in the scene frame (relative to the part when it turns), by the
+        model the IK solved with (the calibrated one when the platform has a calibration)."""
+        q = self.arm.full(q)
+        return self.world_base @ self.arm.sensor_pose_in_part(q, self.ik.flange_model(q[: self.arm.n_arm]))
 
     def admissible(self, positions_m: np.ndarray) -> np.ndarray:
         """Above the floor, outside the table, and within the stretched reach (for some turntable angle)."""

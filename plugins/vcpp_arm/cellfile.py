@@ -15,6 +15,7 @@ from .timing import Limits
 
 CELL_FILE = "arm_cell.json"
 URDF_COPY = "robot.urdf"
+CALIBRATION_COPY = "arm_calibration.json"
 
 
 def describe_cell(setup) -> dict:
@@ -32,6 +33,8 @@ def describe_cell(setup) -> dict:
         "part": _hull(cell.part), "obstacles": [_hull(m) for m in cell.obstacles],
         "table": {"center_xy_m": list(cell.table_center_xy_m), "radius_m": cell.table_radius_m,
                   "height_m": cell.table_height_m},
+        "calibration": None if setup.ik.calibration_path is None else str(setup.ik.calibration_path),
+        "payload_kg": setup.ik.payload_kg,
         "ground_z_m": cell.ground_z_m, "sensor_box_m": list(cell.sensor_box_m),
         "sensor_box_center_m": None if cell.sensor_box_center_m is None else list(cell.sensor_box_center_m),
         "turntable": None if tt is None else {
@@ -42,14 +45,30 @@ def describe_cell(setup) -> dict:
 
 
 def write_cell(description: dict, out_dir: Path) -> list[Path]:
-    """arm_cell.json plus a copy of the URDF (the plan folder then stands alone)."""
+    """arm_cell.json plus copies of the URDF and of the calibration (the plan folder then stands
+    alone)."""
     urdf_src = Path(description["urdf"])
     urdf_dst = out_dir / URDF_COPY
     urdf_dst.write_text(urdf_src.read_text())
     doc = dict(description, urdf=URDF_COPY)
+    written = [urdf_dst]
+    if description.get("calibration"):
+        cal_dst = out_dir / CALIBRATION_COPY
+        cal_dst.write_text(Path(description["calibration"]).read_text())
+        doc["calibration"] = CALIBRATION_COPY
+        written.append(cal_dst)
     path = out_dir / CELL_FILE
     path.write_text(json.dumps(doc, indent=1))
-    return [path, urdf_dst]
+    return [path] + written
+
+
+def read_kinematics(plan_dir: Path, checker: CollisionChecker, doc: dict):
+    """The ArmIK (and so the flange model) the plan was made with: calibrated when the cell says so."""
+    from .ik import ArmIK
+
+    cal = doc.get("calibration")
+    return ArmIK(checker.arm, calibration=Path(plan_dir) / cal if cal else None,
+                 payload_kg=float(doc.get("payload_kg") or 0.0))
 
 
 def read_cell(plan_dir: Path) -> tuple[CollisionChecker, Limits, dict]:

@@ -19,8 +19,10 @@ from .replay import replay
 
 
 class ArmTrajectoryChecker(StageBase):
-    """Passes when no sample (nor the straight pieces between samples) collides and no joint
-    exceeds its position, velocity, acceleration or jerk limit."""
+    """Passes when no sample (nor the straight pieces between samples) collides, no joint
+    exceeds its position, velocity, acceleration or jerk limit, and each scan configuration, put
+    through the plan's own kinematics (the calibrated model when arm_cell.json names one),
+    places the sensor on its viewpoint (plan.json) within ``pose_tol_mm`` / ``pose_tol_deg``."""
 
     name: ClassVar[str] = "arm-trajectory"
 
@@ -35,10 +37,14 @@ class ArmTrajectoryChecker(StageBase):
     class Options(Options):
         step_deg: float = 1.0
         rel_tol: float = 1e-6
+        pose_tol_mm: float = 0.1
+        pose_tol_deg: float = 0.01
 
         def __post_init__(self) -> None:
             if self.step_deg <= 0 or self.rel_tol < 0:
                 raise ValueError("step_deg must be positive and rel_tol >= 0")
+            if self.pose_tol_mm <= 0 or self.pose_tol_deg <= 0:
+                raise ValueError("pose_tol_mm/pose_tol_deg: must be positive")
 
     def check(self, subject: Path, plan_dir: Path | None, out_dir: Path, ctx: StageContext) -> CheckReport:
         subject = Path(subject)
@@ -50,7 +56,7 @@ class ArmTrajectoryChecker(StageBase):
             doc = json.loads(traj_path.read_text())
         except (OSError, ValueError) as exc:
             raise InputFileError(f"{traj_path}: cannot read the joint trajectory ({exc})") from None
-        checker, limits, _ = read_cell(folder)
+        checker, limits, cell = read_cell(folder)
         arrays = [np.asarray(doc[k], float) for k in ("time_s", "positions", "velocities", "accelerations")]
         res = replay(checker, limits, *arrays, step_rad=math.radians(self.options.step_deg),
                      rel_tol=self.options.rel_tol)
@@ -62,11 +68,64 @@ class ArmTrajectoryChecker(StageBase):
             lines.append(f"closest approach {1000 * res.min_clearance_m:.1f} mm at t={res.min_clearance_s:.3f} s "
                          f"({'/'.join(res.min_clearance_pair)})")
         lines += [f"LIMIT {v}" for v in res.violations[:10]]
-        lines.append("PASS" if res.passed else "FAIL")
+        poses = scan_pose_errors(folder, plan_dir, checker, cell, doc, arrays[0], arrays[1])
+        pose_ok = True
+        if poses is not None:
+            mm, deg = poses["max_position_mm"], poses["max_rotation_deg"]
+            pose_ok = mm <= self.options.pose_tol_mm and deg <= self.options.pose_tol_deg
+            lines.append(f"scan poses vs {poses['against']} ({poses['model']} model): worst {mm:.4f} mm, "
+                         f"{deg:.5f} deg{'' if pose_ok else ' -- TOO FAR'}")
+        passed = res.passed and pose_ok
+        lines.append("PASS" if passed else "FAIL")
         metrics = {"samples": res.samples, "collision_checks": res.collision_checks,
                    "first_collision_s": res.first_collision_s,
                    "colliding_pairs": [list(p) for p in res.colliding_pairs],
                    "worst_ratio": res.worst_ratio,
                    "min_clearance_m": res.min_clearance_m, "min_clearance_s": res.min_clearance_s,
-                   "min_clearance_pair": list(res.min_clearance_pair or ()), "violations": res.violations, "cycle_s": doc.get("cycle_s")}
-        return CheckReport(checker=self.name, passed=res.passed, metrics=metrics, lines=tuple(lines))
+                   "min_clearance_pair": list(res.min_clearance_pair or ()), "violations": res.violations, "cycle_s": doc.get("cycle_s"),
+                   "scan_poses": poses}
+        return CheckReport(checker=self.name, passed=passed, metrics=metrics, lines=tuple(lines))
+
+
+def scan_pose_errors(folder: Path, plan_dir: Path | None, checker, cell: dict, doc: dict, t: np.ndarray,
+                     q: np.ndarray) -> dict | None:
+    """Worst position (mm) / rotation (deg) error of the sensor at each scan, by the cell's
+    kinematics, against plan.json's viewpoints (else the trajectory's own scan_poses); also
+    that the trajectory is at the scan configuration at each trigger time. None: nothing to compare."""
+    from .cellfile import read_kinematics
+
+    configs = np.asarray(doc.get("configurations") or [], float)
+    if not len(configs):
+        return None
+    plan_file = next((p / "plan.json" for p in (folder, plan_dir) if p is not None and (Path(p) / "plan.json").is_file()), None)
+    if plan_file is not None:
+        rows = json.loads(plan_file.read_text())["viewpoints"]
+        targets = [_pose(np.array(r["rotation"], float), np.array(r["position_m"], float)) for r in rows]
+        against = "plan.json viewpoints"
+    elif doc.get("scan_poses"):
+        targets, against = [np.array(p, float) for p in doc["scan_poses"]], "recorded scan poses"
+    else:
+        return None
+    if len(targets) != len(configs):
+        raise InputFileError(f"{plan_file}: {len(targets)} viewpoints but {len(configs)} scan configurations")
+    ik = read_kinematics(folder, checker, cell)
+    arm, world = checker.arm, np.array(cell["world_base"], float)
+    mm, deg = [], []
+    for conf, target in zip(configs, targets):
+        reached = world @ arm.sensor_pose_in_part(conf, ik.flange_model(conf[: arm.n_arm]))
+        mm.append(1000.0 * float(np.linalg.norm(reached[:3, 3] - target[:3, 3])))
+        cos = (np.trace(target[:3, :3].T @ reached[:3, :3]) - 1.0) / 2.0
+        deg.append(float(np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))))
+    at_scan = np.array([[np.interp(ts, t, q[:, j]) for j in range(q.shape[1])] for ts in doc.get("scan_times_s", [])])
+    off = float(np.abs(at_scan - configs).max()) if len(at_scan) == len(configs) else float("inf")
+    if off > 1e-9:
+        mm.append(float("inf"))  # the trajectory does not stop at the configuration it reports
+    return {"against": against, "model": "calibrated" if ik.calibrated is not None else "nominal",
+            "max_position_mm": max(mm), "max_rotation_deg": max(deg), "position_mm": mm, "rotation_deg": deg,
+            "trajectory_off_rad": off}
+
+
+def _pose(rotation: np.ndarray, position: np.ndarray) -> np.ndarray:
+    out = np.eye(4)
+    out[:3, :3], out[:3, 3] = rotation, position
+    return out

@@ -15,6 +15,7 @@ from vcpp.stages import StageBase
 from vcpp.planfile import viewpoint_id
 
 from .cellfile import write_cell
+from .interpolation import CONTROLLER_RATE_HZ, worst_ratios
 
 TRAJECTORY_JSON = "joint_trajectory.json"
 TRAJECTORY_CSV = "joint_trajectory.csv"
@@ -23,8 +24,11 @@ TRIGGERS_CSV = "scan_triggers.csv"
 
 
 class ArmTrajectoryExporter(StageBase):
-    """Samples the cycle at ``rate_hz`` (the ROS YAML at ``ros_rate_hz``); writes
-    joint_trajectory.{csv,json,yaml}, scan_triggers.csv, arm_cell.json and robot.urdf."""
+    """Samples the cycle at ``rate_hz`` (the ROS YAML at ``ros_rate_hz``), plus every switch of a
+    joint's jerk, so that a controller interpolating the points by cubic (positions + velocities)
+    or quintic (+ accelerations) polynomials at any rate reproduces the motion and its limits
+    (re-checked at ``CONTROLLER_RATE_HZ`` = 1 kHz before writing; the result is in the JSON);
+    writes joint_trajectory.{csv,json,yaml}, scan_triggers.csv, arm_cell.json and robot.urdf."""
 
     name: ClassVar[str] = "arm-trajectory"
     # conformance runs exporters on this mission's plan (a UAV plan has no joint trajectory)
@@ -50,21 +54,43 @@ def write_trajectory_files(route, out_dir: Path, rate_hz: float, ros_rate_hz: fl
                            covered_ratio: float | None = None) -> list[Path]:
     """The four trajectory files plus arm_cell.json and the URDF copy, for an arm Route."""
     cycle = route.extras["joint_trajectory"]
-    t, q, v, a = cycle.sample(rate_hz)
+    t, q, v, a = cycle.sample(rate_hz, knots=True)
+    ros = cycle.sample(ros_rate_hz, knots=True)
     names = list(cycle.joint_names)
+    cell = route.extras["cell"]
+    lower, upper = np.array(cell["lower_rad"]), np.array(cell["upper_rad"])
+    checks = {"points": worst_ratios(t, q, v, a, lower, upper, cycle.limits),
+              "ros_points": worst_ratios(*ros, lower, upper, cycle.limits)}
+    _refuse_violations(checks)
     doc = _document(route, cycle, rate_hz, t, q, v, a, covered_ratio)
+    doc |= {"controller_rate_hz": CONTROLLER_RATE_HZ, "ros_rate_hz": ros_rate_hz, "interpolation_check": checks}
     files = [
         _write(out_dir / TRAJECTORY_CSV, _csv(names, t, q, v, a)),
         _write(out_dir / TRAJECTORY_JSON, json.dumps(doc)),
-        _write(out_dir / TRAJECTORY_YAML, ros_yaml(names, *cycle.sample(ros_rate_hz))),
+        _write(out_dir / TRAJECTORY_YAML, ros_yaml(names, *ros)),
         _write(out_dir / TRIGGERS_CSV, _triggers(route.order, cycle)),
     ]
     return files + write_cell(route.extras["cell"], out_dir)
 
 
+INTERPOLATION_TOL = 1e-6
+"""Relative excess tolerated on re-interpolation (time stamps are whole nanoseconds)."""
+
+
+def _refuse_violations(checks: dict) -> None:
+    for points, methods in checks.items():
+        for method, ratios in methods.items():
+            bad = {k: r for k, r in ratios.items() if (r > INTERPOLATION_TOL if k.endswith("_rad")
+                                                       else r > 1.0 + INTERPOLATION_TOL)}
+            if bad:
+                raise UnsafePlanError(f"arm-trajectory: {method} interpolation of the {points} at "
+                                      f"{CONTROLLER_RATE_HZ:g} Hz exceeds limits: {bad}")
+
+
 def ros_yaml(names: list[str], t: np.ndarray, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> str:
     """trajectory_msgs/JointTrajectory as YAML (what ``rostopic pub -f`` / ros2 accept)."""
-    lines = ["header:", "  frame_id: base_link", "joint_names: [" + ", ".join(names) + "]", "points:"]
+    lines = [f"# points at every jerk switch: cubic or quintic interpolation at {CONTROLLER_RATE_HZ:g} Hz "
+             "holds the limits", "header:", "  frame_id: base_link", "joint_names: [" + ", ".join(names) + "]", "points:"]
     for k in range(len(t)):
         secs = int(np.floor(t[k]))
         nsecs = int(round((t[k] - secs) * 1e9))
@@ -92,7 +118,7 @@ def _csv(names, t, q, v, a) -> str:
     head = ["time_s"] + [f"{n}_rad" for n in names] + [f"{n}_rad_s" for n in names] + [f"{n}_rad_s2" for n in names]
     rows = [",".join(head)]
     for k in range(len(t)):
-        rows.append(",".join(f"{x:.9g}" for x in np.concatenate([[t[k]], q[k], v[k], a[k]])))
+        rows.append(",".join(f"{x:.17g}" for x in np.concatenate([[t[k]], q[k], v[k], a[k]])))
     return "\n".join(rows) + "\n"
 
 
@@ -106,7 +132,7 @@ def _triggers(order, cycle) -> str:
 
 
 def _nums(values) -> str:
-    return ", ".join(f"{float(x):.9g}" for x in values)
+    return ", ".join(f"{float(x):.17g}" for x in values)
 
 
 def _write(path: Path, text: str) -> Path:

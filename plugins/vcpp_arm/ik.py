@@ -31,6 +31,7 @@ class ArmIK:
         self.revolute = np.array([arm.model.joints[i].shortname().startswith("JointModelR")
                                   for i in range(1, arm.n_arm + 1)], bool)
         self.payload_kg = payload_kg
+        self.calibration_path = Path(calibration) if calibration else None
         self.calibrated = _load_calibration(calibration, arm) if calibration else None
 
     @property

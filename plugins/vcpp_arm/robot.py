@@ -100,9 +100,10 @@ class Arm:
         """(4, 4) sensor pose in the base frame."""
         return self.flange_pose(q) @ self.tool
 
-    def sensor_pose_in_part(self, q: np.ndarray) -> np.ndarray:
-        """(4, 4) sensor pose in the part frame (the base frame at turntable angle 0)."""
-        pose = self.sensor_pose(q)
+    def sensor_pose_in_part(self, q: np.ndarray, flange_pose: np.ndarray | None = None) -> np.ndarray:
+        """(4, 4) sensor pose in the part frame (the base frame at turntable angle 0); with
+        ``flange_pose`` (e.g. a calibrated model's), that flange pose instead of the URDF's."""
+        pose = (self.flange_pose(q) if flange_pose is None else flange_pose) @ self.tool
         if self.turntable is None:
             return pose
         return self.turntable_pose(-float(q[self.n_arm])) @ pose

@@ -29,14 +29,48 @@ class CycleTrajectory:
         last_scan = self.scan_times_s[-1] + self.inspection_s if len(self.scan_times_s) else 0.0
         return float(max(end, last_scan))
 
-    def sample(self, rate_hz: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    def sample(self, rate_hz: float, knots: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Times (k,) and positions, velocities, accelerations (k, n) at ``rate_hz``; the end
-        time is always included."""
+        time is always included. ``knots``: also every time the jerk of some joint switches
+        (whole nanoseconds, as a ROS time stamp holds them), so that between two samples every
+        joint is one cubic polynomial: cubic (position + velocity) and quintic (+ acceleration)
+        interpolation of the samples then reproduce the timed motion and hold its limits."""
         dt = 1.0 / rate_hz
         times = np.arange(0.0, self.duration_s, dt)
         times = np.append(times, self.duration_s) if not len(times) or times[-1] < self.duration_s - 1e-12 else times
+        if knots:
+            times = _merge(np.round(np.concatenate([times, self.knots_s()]) * 1e9) / 1e9, self.duration_s)
         q, v, a = sample(list(self.segments), times, self.home)
         return times, q, v, a
+
+    def knots_s(self) -> np.ndarray:
+        """Segment ends, dwell ends and the phase switches of every joint's jerk profile (s)."""
+        out = [0.0, self.duration_s] + [t + self.inspection_s for t in self.scan_times_s]
+        for seg in self.segments:
+            out.append(seg.start_s)
+            for dof in seg.trajectory.profiles:
+                for profile in dof:
+                    brake = float(profile.brake.duration)
+                    out += list(seg.start_s + np.cumsum([0.0, *profile.brake.t])[: 3])
+                    out += list(seg.start_s + brake + np.cumsum([0.0, *profile.t]))
+            out.append(seg.start_s + seg.duration_s)
+        return np.array(out)
+
+
+MIN_GAP_S = 1e-5
+"""Samples closer than this are merged: with 17-digit numbers, shorter spans would let rounding
+dominate an interpolated acceleration (eps * q / h^2); a phase this short changes it < 0.1 %."""
+
+
+def _merge(times: np.ndarray, end_s: float) -> np.ndarray:
+    times = np.unique(np.clip(times, 0.0, end_s))
+    keep = [times[0]]
+    for t in times[1:]:
+        if t - keep[-1] >= MIN_GAP_S:
+            keep.append(t)
+    if keep[-1] != times[-1]:
+        keep[-1] = times[-1]  # the end stamp stays exact
+    return np.array(keep)
 
 
 def build_cycle(travel, nodes: np.ndarray, joint_names: list[str], limits: Limits) -> CycleTrajectory:

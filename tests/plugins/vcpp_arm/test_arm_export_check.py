@@ -37,7 +37,7 @@ def test_files_agree_with_each_other(plan_dir):
     t = np.array(doc["time_s"])
     assert t[0] == 0.0 and t[-1] == pytest.approx(doc["cycle_s"]) and np.all(np.diff(t) > 0)
     assert doc["cycle_s"] == pytest.approx(doc["travel_s"] + doc["inspection_s"])
-    assert np.allclose(np.diff(t)[:-1], 0.01)
+    assert np.all(np.diff(t) <= 0.01 + 1e-9) and np.all(np.isin(np.round(np.arange(0, t[-1], 0.01), 9), np.round(t, 9)))
     assert np.allclose(doc["positions"][0], doc["home"]) and np.allclose(doc["positions"][-1], doc["home"])
     rows = list(csv.reader((plan_dir / "joint_trajectory.csv").open()))
     assert rows[0][:2] == ["time_s", "joint_1_rad"] and len(rows) - 1 == len(t)
@@ -57,6 +57,9 @@ def test_checker_passes_a_planned_cycle(plan_dir, tmp_path):
     assert report.passed, report.lines
     assert report.metrics["worst_ratio"]["velocity"] <= 1.0 + 1e-9
     assert report.metrics["worst_ratio"]["velocity"] > 0.5  # the motions do use the arm's speed
+    poses = report.metrics["scan_poses"]
+    assert poses["model"] == "nominal" and poses["max_position_mm"] < 1e-6 and poses["trajectory_off_rad"] < 1e-9
+    assert 0.0 < report.metrics["min_clearance_m"] < 0.5
 
 
 def test_checker_catches_an_obstacle_put_on_the_path(plan_dir, tmp_path):
@@ -98,3 +101,29 @@ def test_checker_catches_an_injected_colliding_sample(plan_dir, tmp_path):
     assert not report.passed
     assert report.metrics["first_collision_s"] is not None
     assert report.metrics["first_collision_s"] <= doc["time_s"][k] + 1e-9
+
+
+def test_every_export_holds_the_limits_when_a_controller_interpolates_it(plan_dir):
+    """joint_trajectory_controller's cubic (pos + vel) and quintic (pos + vel + acc) splines at
+    1 kHz through the CSV, JSON and 20 Hz ROS YAML points stay within the limits, and the motion
+    does use them (so the check can fail)."""
+    from .conftest import assert_interpolation_holds
+
+    worst = assert_interpolation_holds(plan_dir)
+    assert len(worst) == 6
+    assert min(ra for _, ra in worst.values()) > 0.9
+    doc = json.loads((plan_dir / "joint_trajectory.json").read_text())
+    assert doc["controller_rate_hz"] == 1000.0
+    assert doc["interpolation_check"]["ros_points"]["quintic"]["acceleration"] <= 1 + 1e-6
+
+
+def test_plain_20_hz_samples_would_break_the_acceleration_limit(plan_dir):
+    """Why the exporter adds the jerk switches: the same cycle sampled at 20 Hz alone, cubic-
+    interpolated, exceeds the acceleration limit (the independent spline agrees with the exporter's)."""
+    from .conftest import _hermite
+    from vcpp_arm.demo import demo_route
+
+    cycle = demo_route()[3].extras["joint_trajectory"]
+    t, q, v, a = cycle.sample(20.0)
+    _, _, acc = _hermite(t, q, v, None, np.arange(0.0, t[-1], 1e-3))
+    assert (np.abs(acc) / cycle.limits.acceleration).max() > 1.01

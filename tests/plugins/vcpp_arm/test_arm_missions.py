@@ -38,3 +38,7 @@ def test_arm_mission_end_to_end(mission, dof, tmp_path, recheck_coverage):
     checker = plugins.checkers.get("arm-trajectory")()
     report = checker.check(tmp_path, None, tmp_path / "check", StageContext(mission_dir=tmp_path, rng=np.random.default_rng(0)))
     assert report.passed, report.lines
+    assert report.metrics["min_clearance_m"] > 0.0
+    from .conftest import assert_interpolation_holds
+
+    assert_interpolation_holds(tmp_path)  # CSV, JSON, ROS YAML; cubic and quintic at 1 kHz

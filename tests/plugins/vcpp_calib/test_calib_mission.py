@@ -51,3 +51,29 @@ def test_mission_60_plans_with_the_calibrated_arm(tmp_path):
         assert np.linalg.norm((calibrated.pose(q, 2.0) @ tool)[:3, 3] - centre) < 1e-6
         assert np.linalg.norm((calibrated.poe_pose(q) @ tool)[:3, 3] - centre) > 1e-5
         assert np.linalg.norm((nominal.pose(q) @ tool)[:3, 3] - centre) > 2e-3
+    # the reported scan poses are the calibrated arm's (0.1 mm / 0.01 deg of their viewpoints)
+    traj = json.loads((tmp_path / "joint_trajectory.json").read_text())
+    for pose, vp in zip(traj["scan_poses"], plan["viewpoints"]):
+        pose = np.array(pose)
+        assert np.linalg.norm(pose[:3, 3] - np.array(vp["position_m"])) < 1e-4
+        cos = (np.trace(np.array(vp["rotation"]).T @ pose[:3, :3]) - 1) / 2
+        assert np.degrees(np.arccos(min(1.0, cos))) < 0.01
+    assert max(abs(r) for r in traj["scan_roll_deg"]) < 0.01
+    # the cell carries the calibration; the checker replays with it and verifies the poses
+    cell = json.loads((tmp_path / "arm_cell.json").read_text())
+    assert cell["calibration"] == "arm_calibration.json" and cell["payload_kg"] == 2.0
+    from vcpp.plugins import load_plugins
+    from vcpp.stages import StageContext
+
+    checker = load_plugins().checkers.get("arm-trajectory")()
+    ctx = StageContext(mission_dir=tmp_path, rng=np.random.default_rng(0))
+    report = checker.check(tmp_path, None, tmp_path / "check", ctx)
+    assert report.passed, report.lines
+    poses = report.metrics["scan_poses"]
+    assert poses["model"] == "calibrated" and poses["against"] == "plan.json viewpoints"
+    assert poses["max_position_mm"] < 0.1 and poses["max_rotation_deg"] < 0.01
+    # the same plan judged with the nominal model misses its viewpoints by millimetres: caught
+    cell["calibration"] = None
+    (tmp_path / "arm_cell.json").write_text(json.dumps(cell))
+    report = checker.check(tmp_path, None, tmp_path / "check2", ctx)
+    assert not report.passed and report.metrics["scan_poses"]["max_position_mm"] > 2.0

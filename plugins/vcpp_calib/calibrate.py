@@ -42,6 +42,29 @@ def minimum_measurements(method: str, n_joints: int) -> int:
     return -(-params // 6)
 
 
+GP_RECOMMENDED_POSES = 100
+"""Below this, POE + GP was worse than POE alone on held-out poses in our IRB 4400 simulations
+(tools/results/calib/min_poses.json: with payload it is worse at 7-45 poses and at 70 in one of
+two seeds, better at 120); the GP also interpolates its training data (training error ~0)."""
+
+
+def recommended_measurements(method: str, n_joints: int) -> int:
+    """Poses from which the method's held-out error has settled: three times the identifiable
+    minimum for base-tool/POE (POE's held-out error stops falling at ~20 poses for 6 joints),
+    ``GP_RECOMMENDED_POSES`` with a GP residual."""
+    if method.startswith("poe+gp"):
+        return max(GP_RECOMMENDED_POSES, 3 * minimum_measurements("poe", n_joints))
+    return 3 * minimum_measurements(method, n_joints)
+
+
+def payload_folds(meas: Measurements) -> list[np.ndarray] | None:
+    """Leave-one-payload-out test sets (one per distinct payload), None with a single payload."""
+    values = np.unique(np.round(meas.payload_kg, 9))
+    if len(values) < 2:
+        return None
+    return [np.flatnonzero(np.isclose(meas.payload_kg, v)) for v in values]
+
+
 def check_enough(meas: Measurements, nominal: CalibratedKinematics, method: str, where: str) -> None:
     """One clear error when the data cannot identify the method's parameters."""
     if method not in METHODS:

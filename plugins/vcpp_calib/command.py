@@ -19,7 +19,8 @@ from vcpp.options import Options
 from vcpp.stages import StageBase
 
 from vcpp_calib.calibrate import (METHODS, FitSettings, check_enough, cross_validate, fit, folds,
-                                  position_errors_mm, rotation_errors_deg)
+                                  payload_folds, position_errors_mm, recommended_measurements,
+                                  rotation_errors_deg)
 from vcpp_calib.measurements import Measurements, read_csv, write_csv
 from vcpp_calib.robots import load_arm, robot_urdf
 from vcpp_calib.simulate import THESIS_PAYLOADS_KG, SimulationSettings, Simulator
@@ -41,10 +42,11 @@ class CalibrateCommand(StageBase):
         max_iterations: int = 50
         gp_restarts: int = 0
         compare: bool = False
+        keep_gp: bool = False
 
         def __post_init__(self) -> None:
-            if self.folds < 0 or self.folds == 1:
-                raise ValueError("folds: use 0 (no cross-validation) or at least 2")
+            if self.folds < 2:
+                raise ValueError("folds: at least 2 (the cross-validated error is always reported)")
             if self.damping < 0:
                 raise ValueError("damping: must be >= 0")
             if self.max_iterations < 1:
@@ -69,7 +71,7 @@ class CalibrateCommand(StageBase):
                             help="GP kernel: eq. 6.5 (one length scale) or one length scale per input")
         parser.add_argument("--per-output", action="store_true",
                             help="one set of GP hyperparameters per twist component (slower)")
-        parser.add_argument("--folds", type=int, default=d.folds, help="k-fold cross-validation (0: off)")
+        parser.add_argument("--folds", type=int, default=d.folds, help="k-fold cross-validation (>= 2)")
         parser.add_argument("--damping", type=float, default=d.damping,
                             help="damped least-squares lambda of the POE identification (0: Gauss-Newton)")
         parser.add_argument("--iterations", type=int, default=d.max_iterations,
@@ -78,6 +80,8 @@ class CalibrateCommand(StageBase):
                             help="extra random starts of the GP hyperparameter fit")
         parser.add_argument("--compare", action="store_true",
                             help="also cross-validate the other three methods in the report")
+        parser.add_argument("--keep-gp", action="store_true",
+                            help="keep the GP residual even where it is worse than POE on held-out data")
         parser.add_argument("--seed", type=int, default=0, help="random seed (folds, simulation, GP restarts)")
         parser.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
         sim = parser.add_argument_group("simulation")
@@ -101,7 +105,7 @@ class CalibrateCommand(StageBase):
             options = self.Options(method=args.method, kernel=args.kernel, per_output=args.per_output,
                                    folds=args.folds, damping=args.damping,
                                    max_iterations=args.iterations, gp_restarts=args.gp_restarts,
-                                   compare=args.compare)
+                                   compare=args.compare, keep_gp=args.keep_gp)
         except ValueError as exc:
             raise MissionError("calibrate", str(exc)) from None
         meas = read_csv(args.measurements)
@@ -156,19 +160,55 @@ def calibration_report(nominal, meas: Measurements, options, rng: np.random.Gene
     if fitted.model.residual is not None:
         report["gp"] = {"theta": fitted.model.residual.theta.tolist(),
                         "relevance": fitted.model.residual.relevance.tolist()}
-    if options.folds:
-        n_folds = min(options.folds, len(meas))
-        split = folds(len(meas), n_folds, rng)
-        methods = METHODS if options.compare else (options.method,)
-        report["cross_validation"] = {"folds": n_folds}
-        with tqdm(total=n_folds * len(methods), desc="cross-validation", leave=False,
-                  disable=not show_progress, file=sys.stderr) as bar:
-            for method in methods:
-                per_fold = cross_validate(method, nominal, meas, n_folds, rng, settings, split,
-                                          on_fold=bar.update)
-                report["cross_validation"][method] = {"mean_position_mm": float(per_fold.mean()),
-                                                      "per_fold_mm": per_fold.tolist()}
-    return report, fitted.model
+    n_folds = min(options.folds, len(meas))
+    split = folds(len(meas), n_folds, rng)
+    gp = options.method.startswith("poe+gp")
+    methods = METHODS if options.compare else (("poe", options.method) if gp else (options.method,))
+    by_payload = payload_folds(meas) if gp else None
+    report["cross_validation"] = {"folds": n_folds}
+    total = n_folds * len(methods) + (2 * len(by_payload) if by_payload else 0)
+    with tqdm(total=total, desc="cross-validation", leave=False, disable=not show_progress,
+              file=sys.stderr) as bar:
+        for method in methods:
+            per_fold = cross_validate(method, nominal, meas, n_folds, rng, settings, split, on_fold=bar.update)
+            report["cross_validation"][method] = {"mean_position_mm": float(per_fold.mean()),
+                                                  "per_fold_mm": per_fold.tolist()}
+        if by_payload:
+            held = {"payloads_kg": [float(meas.payload_kg[f[0]]) for f in by_payload]}
+            for method in ("poe", options.method):
+                per = cross_validate(method, nominal, meas, len(by_payload), rng, settings, by_payload,
+                                     on_fold=bar.update)
+                held[method] = {"mean_position_mm": float(per.mean()), "per_payload_mm": per.tolist()}
+            report["held_out_payloads"] = held
+    report["warnings"] = _warnings(report, nominal, options.method)
+    model = fitted.model
+    if gp:
+        judge = report.get("held_out_payloads") or report["cross_validation"]
+        gp_mm, poe_mm = judge[options.method]["mean_position_mm"], judge["poe"]["mean_position_mm"]
+        where = "held-out payloads" if "held_out_payloads" in report else f"{n_folds}-fold CV"
+        if gp_mm >= poe_mm:
+            keep = "kept (--keep-gp)" if options.keep_gp else "calibration.json holds the POE model"
+            report["warnings"].append(f"{options.method} is worse than poe on {where} "
+                                      f"({gp_mm:.4f} vs {poe_mm:.4f} mm): {keep}")
+            if not options.keep_gp:
+                model = fit("poe", nominal, meas, rng, settings).model
+                report["fallback"] = {"to": "poe", "judged_on": where, "gp_mm": gp_mm, "poe_mm": poe_mm}
+    return report, model
+
+
+def _warnings(report: dict, nominal, method: str) -> list[str]:
+    """When the fit cannot be trusted: too few poses, or a training error far below the held-out one."""
+    out = []
+    need = recommended_measurements(method, nominal.n_joints)
+    if report["measurements"] < need:
+        out.append(f"{report['measurements']} poses are fewer than the {need} recommended for '{method}': "
+                   "its held-out error is larger than the training error suggests")
+    train = report["training"][method]["mean_position_mm"]
+    cv = report["cross_validation"][method]["mean_position_mm"]
+    if train < 0.5 * cv:
+        out.append(f"training error {train:.4f} mm is under half the cross-validated {cv:.4f} mm: "
+                   "trust the cross-validated error")
+    return out
 
 
 def expected_rank(nominal, method: str) -> int:
@@ -191,12 +231,19 @@ def report_text(report: dict) -> str:
     for name, e in report["training"].items():
         lines.append(f"  training {name:>17}: position mean {e['mean_position_mm']:.4f} mm, "
                      f"max {e['max_position_mm']:.4f} mm; rotation mean {e['mean_rotation_deg']:.5f} deg")
-    cv = report.get("cross_validation")
-    if cv:
-        for name, e in cv.items():
-            if name != "folds":
-                lines.append(f"  {cv['folds']}-fold CV {name:>16}: mean position error "
+    cv = report["cross_validation"]
+    for name, e in cv.items():
+        if name != "folds":
+            lines.append(f"  {cv['folds']}-fold CV {name:>16}: mean position error "
+                         f"{e['mean_position_mm']:.4f} mm")
+    held = report.get("held_out_payloads")
+    if held:
+        kg = ", ".join(f"{m:g}" for m in held["payloads_kg"])
+        for name, e in held.items():
+            if name != "payloads_kg":
+                lines.append(f"  held-out payload ({kg} kg) {name:>7}: mean position error "
                              f"{e['mean_position_mm']:.4f} mm")
+    lines += [f"  WARNING: {w}" for w in report.get("warnings", [])]
     return "\n".join(lines) + "\n"
 
 

@@ -6,7 +6,9 @@ load each joint twists by its compliance times the static gravity torque of the 
 payload (a point mass at the tool frame's origin): q_true = q - C g(q, m), g from pinocchio's
 generalized gravity of the URDF's inertias plus m * 9.81 * J_z(q)^T. A share of each joint's link
 torque can be balanced (the IRB 4400 balances axis 2 with a spring device), not the payload's. A measurement is the true
-tool pose at q_true, times a small random twist (the tracker's noise).
+tool pose at q_true with the tracker's noise: its position moved by N(0, position_noise_m) per base
+axis and its orientation turned by N(0, rotation_noise_rad) per base axis about the tool point (so
+the position noise is the stated one: mean error norm sqrt(8 / pi) sigma, 0.048 mm at 30 um).
 """
 
 from __future__ import annotations
@@ -73,7 +75,7 @@ class Simulator:
         s = self.settings
         noise = np.column_stack([rng.normal(0, s.position_noise_m, (len(q), 3)),
                                  rng.normal(0, s.rotation_noise_rad, (len(q), 3))])
-        poses = np.stack([exp6(e) @ self.true_pose(qi, mi) for qi, mi, e in zip(q, payload_kg, noise)])
+        poses = np.stack([_noisy(self.true_pose(qi, mi), e) for qi, mi, e in zip(q, payload_kg, noise)])
         return Measurements(q_rad=q.copy(), payload_kg=payload_kg, poses=poses)
 
     def sample_joints(self, k: int, rng: np.random.Generator) -> np.ndarray:
@@ -109,6 +111,14 @@ class Simulator:
             else:
                 qp[j.idx_q] = value
         return qp
+
+
+def _noisy(pose: np.ndarray, noise: np.ndarray) -> np.ndarray:
+    """``pose`` with (dp, dw) noise: position + dp, orientation rotated by exp(dw) about the tool point."""
+    out = pose.copy()
+    out[:3, 3] += noise[:3]
+    out[:3, :3] = exp6(np.r_[0.0, 0.0, 0.0, noise[3:]])[:3, :3] @ pose[:3, :3]
+    return out
 
 
 def _per_joint(values: tuple[float, ...], n: int) -> np.ndarray:

@@ -20,9 +20,12 @@ def simulated(tmp_path_factory):
 @pytest.mark.slow
 def test_simulate_then_calibrate_writes_a_loadable_model(simulated, capsys):
     out = simulated / "out"
-    assert main(["calibrate", str(simulated / "data.csv"), "-o", str(out), "--folds", "3", "--compare"]) == 0
+    assert main(["calibrate", str(simulated / "data.csv"), "-o", str(out), "--folds", "3", "--compare",
+                 "--keep-gp"]) == 0
     text = capsys.readouterr().out
     assert "rank 30 of 42 parameters" in text and "3-fold CV" in text
+    assert "WARNING: 60 poses are fewer than the 100 recommended for 'poe+gp'" in text
+    assert "WARNING: training error" in text  # the GP interpolates its 60 poses
     assert sorted(p.name for p in out.iterdir()) == ["calibration.json", "report.json", "report.txt"]
     model = CalibratedKinematics.load(out / "calibration.json")
     assert model.residual is not None and model.residual.uses_payload and model.info["method"] == "poe+gp"
@@ -41,13 +44,13 @@ def test_simulate_then_calibrate_writes_a_loadable_model(simulated, capsys):
 def test_poe_only_method_and_urdf_option(simulated, tmp_path):
     from vcpp_calib.robots import ROBOTS
     assert main(["calibrate", str(simulated / "data.csv"), "--urdf", str(ROBOTS["irb4400"]), "-o",
-                 str(tmp_path), "--method", "poe", "--folds", "0"]) == 0
+                 str(tmp_path), "--method", "poe", "--folds", "2"]) == 0
     model = CalibratedKinematics.load(tmp_path / "calibration.json")
     assert model.residual is None and model.info["method"] == "poe"
 
 
 @pytest.mark.parametrize("argv, message", [
-    (["--method", "poe", "--folds", "1"], "folds: use 0"),
+    (["--method", "poe", "--folds", "0"], "folds: at least 2"),
     (["--tool", "nope"], "no frame 'nope'"),
     (["--robot", "kuka"], "unknown robot 'kuka'"),
 ])
@@ -81,6 +84,22 @@ def test_poorly_spread_poses_are_flagged(tmp_path, payload_sim, capsys):
     q = payload_sim.sample_joints(30, rng)
     q[:, 3:] = [0.2, 0.5, -0.1]
     path = write_csv(tmp_path / "wrist_fixed.csv", payload_sim.measure(q, 2.0, rng))
-    assert main(["calibrate", str(path), "-o", str(tmp_path / "o"), "--method", "poe", "--folds", "0"]) == 0
+    assert main(["calibrate", str(path), "-o", str(tmp_path / "o"), "--method", "poe", "--folds", "2"]) == 0
     out = capsys.readouterr().out
     assert "WARNING: rank" in out and "< 30 identifiable" in out
+
+
+@pytest.mark.slow
+def test_gp_worse_than_poe_on_held_out_payloads_falls_back_and_says_so(simulated, tmp_path, capsys):
+    """60 poses, five payloads: leave-one-payload-out, POE + GP loses to POE, so calibration.json
+    holds the POE model and the report names both errors."""
+    out = tmp_path / "o"
+    assert main(["calibrate", str(simulated / "data.csv"), "-o", str(out), "--folds", "3", "-q"]) == 0
+    text = capsys.readouterr().out
+    report = json.loads((out / "report.json").read_text())
+    held = report["held_out_payloads"]
+    assert held["payloads_kg"] == [1.0, 2.5, 3.5, 5.0, 7.5]
+    assert held["poe+gp"]["mean_position_mm"] >= held["poe"]["mean_position_mm"]
+    assert report["fallback"]["to"] == "poe" and "calibration.json holds the POE model" in text
+    model = CalibratedKinematics.load(out / "calibration.json")
+    assert model.residual is None and model.info["method"] == "poe"

@@ -102,3 +102,23 @@ def _quat(r):
     from scipy.spatial.transform import Rotation
     x, y, z, w = Rotation.from_matrix(r).as_quat()
     return w, x, y, z
+
+
+def test_simulated_tracker_noise_is_the_stated_one_far_from_the_base(irb4400):
+    """Rotation noise turns the measured frame about the tool point: the position error is the
+    30 um per axis alone (mean norm sqrt(8/pi) 30 um = 0.048 mm), however far the tool is; the
+    rotation error is the stated 20 urad per axis (mean angle ~ 1.6 sigma)."""
+    import numpy as np
+
+    from vcpp_calib.simulate import Simulator
+
+    rng = np.random.default_rng(4)
+    sim = Simulator(*irb4400, rng)
+    meas = sim.dataset(1500, rng)
+    truth = np.stack([sim.true_pose(q, m) for q, m in zip(meas.q_rad, meas.payload_kg)])
+    err_m = np.linalg.norm(meas.poses[:, :3, 3] - truth[:, :3, 3], axis=1)
+    assert np.linalg.norm(truth[:, :3, 3], axis=1).mean() > 1.0  # the tool is ~1-2 m from the base
+    assert abs(err_m.mean() - np.sqrt(8 / np.pi) * 30e-6) < 2e-6
+    rel = np.einsum("kji,kjl->kil", truth[:, :3, :3], meas.poses[:, :3, :3])
+    angle = np.arccos(np.clip((np.trace(rel, axis1=1, axis2=2) - 1) / 2, -1, 1))
+    assert abs(angle.mean() - 1.596 * 20e-6) < 2e-6

@@ -73,15 +73,17 @@ def write_trajectory_files(route, out_dir: Path, rate_hz: float, ros_rate_hz: fl
     return files + write_cell(route.extras["cell"], out_dir)
 
 
-INTERPOLATION_TOL = 1e-6
-"""Relative excess tolerated on re-interpolation (time stamps are whole nanoseconds)."""
+INTERPOLATION_TOL = {"position_excess_rad": 1e-9, "velocity": 1e-6, "acceleration": 1e-6, "jerk": 1e-4}
+"""Excess tolerated on re-interpolation (relative, position in rad): time stamps are whole
+nanoseconds, so a point may sit up to 0.5 ns off a jerk switch; the interpolated jerk, third
+derivative over spans down to 10 us, feels that most (measured up to 7e-6 on mission 60)."""
 
 
 def _refuse_violations(checks: dict) -> None:
     for points, methods in checks.items():
         for method, ratios in methods.items():
-            bad = {k: r for k, r in ratios.items() if (r > INTERPOLATION_TOL if k.endswith("_rad")
-                                                       else r > 1.0 + INTERPOLATION_TOL)}
+            bad = {k: r for k, r in ratios.items() if (r > INTERPOLATION_TOL[k] if k.endswith("_rad")
+                                                       else r > 1.0 + INTERPOLATION_TOL[k])}
             if bad:
                 raise UnsafePlanError(f"arm-trajectory: {method} interpolation of the {points} at "
                                       f"{CONTROLLER_RATE_HZ:g} Hz exceeds limits: {bad}")

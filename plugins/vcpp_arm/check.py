@@ -68,7 +68,7 @@ class ArmTrajectoryChecker(StageBase):
             lines.append(f"closest approach {1000 * res.min_clearance_m:.1f} mm at t={res.min_clearance_s:.3f} s "
                          f"({'/'.join(res.min_clearance_pair)})")
         lines += [f"LIMIT {v}" for v in res.violations[:10]]
-        poses = scan_pose_errors(folder, plan_dir, checker, cell, doc, arrays[0], arrays[1])
+        poses = scan_pose_errors(folder, checker, cell, doc, arrays[0], arrays[1])
         pose_ok = True
         if poses is not None:
             mm, deg = poses["max_position_mm"], poses["max_rotation_deg"]
@@ -87,8 +87,7 @@ class ArmTrajectoryChecker(StageBase):
         return CheckReport(checker=self.name, passed=passed, metrics=metrics, lines=tuple(lines))
 
 
-def scan_pose_errors(folder: Path, plan_dir: Path | None, checker, cell: dict, doc: dict, t: np.ndarray,
-                     q: np.ndarray) -> dict | None:
+def scan_pose_errors(folder: Path, checker, cell: dict, doc: dict, t: np.ndarray, q: np.ndarray) -> dict | None:
     """Worst position (mm) / rotation (deg) error of the sensor at each scan, by the cell's
     kinematics, against plan.json's viewpoints (else the trajectory's own scan_poses); also
     that the trajectory is at the scan configuration at each trigger time. None: nothing to compare."""
@@ -97,8 +96,8 @@ def scan_pose_errors(folder: Path, plan_dir: Path | None, checker, cell: dict, d
     configs = np.asarray(doc.get("configurations") or [], float)
     if not len(configs):
         return None
-    plan_file = next((p / "plan.json" for p in (folder, plan_dir) if p is not None and (Path(p) / "plan.json").is_file()), None)
-    if plan_file is not None:
+    plan_file = Path(folder) / "plan.json"  # the plan beside the cell the trajectory is judged on
+    if plan_file.is_file():
         rows = json.loads(plan_file.read_text())["viewpoints"]
         targets = [_pose(np.array(r["rotation"], float), np.array(r["position_m"], float)) for r in rows]
         against = "plan.json viewpoints"

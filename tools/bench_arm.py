@@ -232,6 +232,52 @@ def gains(results: dict) -> str:
     return "\n".join(lines)
 
 
+def full_ik_table(results: dict) -> str:
+    """Per case and size: cycle time on the thesis's clusters vs on the full IK set (%)."""
+    lines = ["| case | candidates | delta | nodes (one IK / full IK) | thesis method, one IK | rkga-scgtsp, full IK | change "
+             "| cover-lkh-ls, one IK | full IK | change |", "|" + "---|" * 10]
+    for case, sizes in results.items():
+        thesis = "rkga-scgtsp" if case.startswith("turntable") else "rkga-sctsp"
+        for s in sizes:
+            one, full = s["solvers"], s.get("solvers_full_ik", {})
+
+            def cell(r):
+                return f"{r['T_avg']:.2f} ± {r['T_std']:.2f} ({r['N_avg']:.1f})" if "T_avg" in r else "n/a"
+
+            def change(a, b):
+                return f"{100 * (b['T_avg'] - a['T_avg']) / a['T_avg']:+.1f} %" if "T_avg" in a and "T_avg" in b else "n/a"
+
+            a, b = one.get(thesis, {}), full.get("rkga-scgtsp", {})
+            c, d = one.get("cover-lkh-ls", {}), full.get("cover-lkh-ls", {})
+            lines.append(f"| {case} | {s['candidates']} | {100 * s['ratio']:.1f} % | {s['nodes']} / {s.get('nodes_full_ik', 'n/a')} "
+                         f"| {thesis} {cell(a)} | {cell(b)} | {change(a, b)} | {cell(c)} | {cell(d)} | {change(c, d)} |")
+    return "\n".join(lines)
+
+
+def interpolation(out: Path | None) -> str:
+    """The demo cycle re-interpolated at 1 kHz as joint_trajectory_controller does (cubic from
+    positions + velocities, quintic with accelerations): worst ratio to the limits for points on a
+    plain time grid and for the exporter's points (grid + every jerk switch)."""
+    from vcpp_arm.demo import demo_route
+    from vcpp_arm.interpolation import worst_ratios
+
+    platform, _, _, route = demo_route()
+    cycle, arm = route.extras["joint_trajectory"], platform._setup.arm
+    rows, lines = [], ["| points | count | cubic: velocity / acceleration | quintic: velocity / acceleration |",
+                       "|---|---|---|---|"]
+    for rate in (20.0, 100.0, 1000.0):
+        for knots in (False, True):
+            t, q, v, a = cycle.sample(rate, knots=knots)
+            w = worst_ratios(t, q, v, a, arm.lower_rad, arm.upper_rad, cycle.limits)
+            rows.append({"rate_hz": rate, "knots": knots, "points": len(t), "worst": w})
+            lines.append(f"| {rate:g} Hz{' + jerk switches' if knots else ''} | {len(t)} | "
+                         f"{w['cubic']['velocity']:.9f} / {w['cubic']['acceleration']:.9f} | "
+                         f"{w['quintic']['velocity']:.9f} / {w['quintic']['acceleration']:.9f} |")
+    if out:
+        out.write_text(json.dumps({"cycle_s": cycle.duration_s, "rows": rows}, indent=1))
+    return "\n".join(lines)
+
+
 def micro(repeats: int = 5) -> str:
     """Medians (over ``repeats`` batches) of the building blocks' costs, on the fixed fandisk cell."""
     import trimesh
@@ -326,13 +372,20 @@ def main(argv=None) -> int:
     ap.add_argument("--out", type=Path, default=None)
     ap.add_argument("--format", type=Path, default=None, help="only print the tables of a results file")
     ap.add_argument("--micro", action="store_true", help="only time IK, collision, ruckig, bounds, motions")
+    ap.add_argument("--interpolation", action="store_true",
+                    help="only re-interpolate the demo cycle at 1 kHz (cubic, quintic) against its limits")
     args = ap.parse_args(argv)
+    if args.interpolation:
+        print(interpolation(args.out))
+        return 0
     if args.micro:
         print(micro())
         return 0
     if args.format:
         results = json.loads(args.format.read_text())
         print(markdown(results) + "\n\n" + gains(results))
+        if any("solvers_full_ik" in s for sizes in results.values() for s in sizes):
+            print("\n" + full_ik_table(results))
         return 0
     plugins = load_plugins()
     ga = {"population": args.population, "generations": args.generations}

@@ -16,7 +16,7 @@ class CostOptions(Options):
     a search is repeated on the refined matrix until its best tour uses exact legs only."""
 
     costs: Literal["lazy", "exact"] = "lazy"
-    exact_rounds: int = 3
+    exact_rounds: int = 8  # measured: tools/results/arm/exact_rounds_{3,8}.json (BENCHMARKS.md, arm)
 
     def __post_init__(self) -> None:
         if self.exact_rounds < 1:

@@ -247,6 +247,8 @@ def full_ik_table(results: dict) -> str:
             def change(a, b):
                 return f"{100 * (b['T_avg'] - a['T_avg']) / a['T_avg']:+.1f} %" if "T_avg" in a and "T_avg" in b else "n/a"
 
+            if thesis not in one:
+                thesis = "rkga-scgtsp"
             a, b = one.get(thesis, {}), full.get("rkga-scgtsp", {})
             c, d = one.get("cover-lkh-ls", {}), full.get("cover-lkh-ls", {})
             lines.append(f"| {case} | {s['candidates']} | {100 * s['ratio']:.1f} % | {s['nodes']} / {s.get('nodes_full_ik', 'n/a')} "
@@ -331,9 +333,9 @@ def micro(repeats: int = 5) -> str:
 
 def run_case(plugins, name: str, args, ga: dict, results: dict) -> None:
     """Every size of one case, the results file rewritten after each size (``--resume`` skips
-    the sizes it already holds at the same trial count)."""
+    the sizes it already holds with at least as many trials)."""
     case = CASES[name]
-    done = {s["candidates"]: s for s in results.get(name, []) if s.get("trials") == args.trials}
+    done = {s["candidates"]: s for s in results.get(name, []) if s.get("trials", 0) >= args.trials}
     todo = [s for s in args.sizes if s not in done]
     if not todo:
         return

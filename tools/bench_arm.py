@@ -234,7 +234,7 @@ def gains(results: dict) -> str:
 
 def full_ik_table(results: dict) -> str:
     """Per case and size: cycle time on the thesis's clusters vs on the full IK set (%)."""
-    lines = ["| case | candidates | delta | nodes (one IK / full IK) | thesis method, one IK | rkga-scgtsp, full IK | change "
+    lines = ["| case | candidates | delta | nodes (one IK / full IK) | GA-SCTSP / SC-GTSP, one IK | rkga-scgtsp, full IK | change "
              "| cover-lkh-ls, one IK | full IK | change |", "|" + "---|" * 10]
     for case, sizes in results.items():
         thesis = "rkga-scgtsp" if case.startswith("turntable") else "rkga-sctsp"

@@ -122,7 +122,9 @@ def minimise(fitness: Fitness, n_genes: int, config: RkgaConfig, rng: np.random.
             if callback is not None:
                 callback(generation, best)
 
-        return _minimise(fitness, n_genes, config, rng, callback=report, **kwargs)
+        result = _minimise(fitness, n_genes, config, rng, callback=report, **kwargs)
+        bar.set(best=result.cost)  # also when the search stops before its first generation
+        return result
 
 
 def _minimise(

@@ -59,6 +59,7 @@ def test_every_truncated_or_zeroed_file_is_refused_or_read_exactly(small_model, 
     model, _ = small_model
     (original,) = read_models(model)
     outcomes, slowest_s = {"refused": 0, "read": 0}, 0.0
+    peak_before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
     for k, (name, how, at) in enumerate(cases(model)):
         folder = tmp_path / f"case{k}"
         shutil.copytree(model, folder)
@@ -75,8 +76,10 @@ def test_every_truncated_or_zeroed_file_is_refused_or_read_exactly(small_model, 
         slowest_s = max(slowest_s, time.perf_counter() - start)
     assert slowest_s < 10.0
     assert outcomes["refused"] >= 80 and outcomes["read"] <= 2, outcomes
-    # the pycolmap children ran under a 1 GB address-space limit; their peak resident size too
-    assert resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss * 1024 < 1 << 30
+    # the pycolmap children ran under a 1 GB address-space limit; their peak resident size too.
+    # RUSAGE_CHILDREN is the largest child this worker ever waited for: only a new peak is ours.
+    peak_after = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    assert peak_after == peak_before or peak_after * 1024 < 1 << 30
 
 
 @pytest.mark.parametrize("name, how, at", [("points3D.bin", "truncate", 0), ("cameras.bin", "truncate", 40),

@@ -50,6 +50,10 @@ class ConnectedGreedySolver(StageBase):
         start: Literal["best", "random"] = "best"
         starts: int = 3
         prune: bool = True
+        when_stuck: Literal["bridge", "stop"] = "bridge"
+        """What to do when no neighbour of the selection adds coverage: "bridge" adds the shortest
+        adjacency path to the best gain-per-hop candidate; "stop" ends there, as the thesis's
+        Alg. 4 is written (the cover may then fall short of the requirement: status infeasible)."""
 
         def __post_init__(self) -> None:
             super().__post_init__()
@@ -63,7 +67,8 @@ class ConnectedGreedySolver(StageBase):
         o = self.options
         adj = adjacency(problem.candidates.positions_m, vis, o.distance_m, o.min_shared)
         pool = reachable_pool(vis, adj, target)
-        best, starts = connected_cover(vis, adj, target, self._starts(vis, target, pool, ctx), o.prune)
+        best, starts = connected_cover(vis, adj, target, self._starts(vis, target, pool, ctx), o.prune,
+                                       bridge_when_stuck=o.when_stuck == "bridge")
         met = target.met(vis, best)
         labels = components(adj, best)
         return Selection(
@@ -96,11 +101,11 @@ def reachable_pool(vis, adj, target: CoverTarget) -> np.ndarray:
 
 
 def connected_cover(vis, adj, target: CoverTarget, starts: np.ndarray, do_prune: bool,
-                    ) -> tuple[np.ndarray, int]:
+                    bridge_when_stuck: bool = True) -> tuple[np.ndarray, int]:
     """The best (met first, then smallest) neighbourhood-greedy cover over the start points."""
     best, best_key = np.zeros(0, int), None
     for s in starts:
-        chosen = grow(vis, adj, target, int(s))
+        chosen = grow(vis, adj, target, int(s), bridge_when_stuck)
         if do_prune:
             chosen = prune(vis, chosen, target, keep=lambda rest: is_connected(adj, rest))
         covered = target.covered(vis, chosen)
@@ -110,10 +115,10 @@ def connected_cover(vis, adj, target: CoverTarget, starts: np.ndarray, do_prune:
     return best, len(starts)
 
 
-def grow(vis, adj, target: CoverTarget, start: int) -> np.ndarray:
+def grow(vis, adj, target: CoverTarget, start: int, bridge_when_stuck: bool = True) -> np.ndarray:
     """Alg. 4 from ``start``: add the best-gain neighbour of the selection. Where no neighbour
-    adds coverage (Alg. 4 would wander), bridge along the shortest adjacency path to the
-    candidate with the most gain per hop, adding the path."""
+    adds coverage (Alg. 4 has no rule for it and would stop), bridge along the shortest adjacency
+    path to the candidate with the most gain per hop, adding the path, or stop."""
     state = CoverState(vis, target)
     state.add(start)
     while not state.met:
@@ -122,7 +127,7 @@ def grow(vis, adj, target: CoverTarget, start: int) -> np.ndarray:
         if gain > 0:
             state.add(pick)
             continue
-        path = bridge(adj, state)
+        path = bridge(adj, state) if bridge_when_stuck else []
         if not path:
             break
         for c in path:

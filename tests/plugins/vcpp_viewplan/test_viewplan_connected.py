@@ -64,6 +64,25 @@ def test_two_far_clusters_cannot_be_covered_connected(kit):
     assert sel.info["covered_patches"] == 10 and sel.info["needed_patches"] == 20
 
 
+def stuck_instance():
+    """A sees patches 0-14, B 8-14 (nothing A lacks), C 10-19; A-B and B-C adjacent, A-C 10 m apart."""
+    vis = np.zeros((3, 20), bool)
+    vis[0, :15] = vis[1, 8:15] = vis[2, 10:] = True
+    pos = np.array([[0, 0, 10], [5, 0, 10], [10, 0, 10]], float)
+    return vis, pos
+
+
+def test_when_stuck_bridge_crosses_a_gainless_neighbour_and_stop_ends_as_alg4(kit):
+    vis, pos = stuck_instance()
+    prob = kit.problem(vis, Requirement(), pos)
+    options = dict(distance_m=10.0, min_shared=5, starts=1, prune=False)
+    bridged = ConnectedGreedySolver(ConnectedGreedySolver.Options(**options)).solve(prob, kit.ctx())
+    assert sorted(bridged.chosen) == [0, 1, 2] and bridged.status == "heuristic"
+    stopped = ConnectedGreedySolver(ConnectedGreedySolver.Options(**options, when_stuck="stop")).solve(prob, kit.ctx())
+    assert list(stopped.chosen) == [0] and stopped.status == "infeasible"
+    assert stopped.info["covered_patches"] == 15 and stopped.info["needed_patches"] == 20
+
+
 def test_random_start_is_reproducible(kit):
     vis, pos = chain_instance()
     o = ConnectedGreedySolver.Options(start="random", starts=2)

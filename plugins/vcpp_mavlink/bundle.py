@@ -62,6 +62,13 @@ class FlightBundle:
         suffix = (f"_vehicle{sortie.vehicle}" if fleet else "") + ("" if len(own) == 1 else f"_sortie{sortie.number}")
         return f"{self.options.stem}_{self.options.firmware}{suffix}.{ext}"
 
+    def vehicles(self) -> dict[int, list[int]]:
+        """Each fleet vehicle's sortie indices; {} when one vehicle flies everything."""
+        out: dict[int, list[int]] = {}
+        for i, s in enumerate(self.sorties):
+            out.setdefault(s.vehicle, []).append(i)
+        return out if len(out) > 1 else {}
+
     def ceiling_m(self) -> float | None:
         """The plan's max_altitude_m (above the ground at home), the fence's ceiling."""
         return float(self.limits.max_altitude_m) if np.isfinite(self.limits.max_altitude_m) else None
@@ -91,7 +98,8 @@ def flight_bundle(plan: Plan, o: FlightOptions) -> FlightBundle:
     items = [sortie_items(s, settings) for s in sorties]
     return FlightBundle(sorties=sorties, items=items, settings=settings,
                         safety=check_sorties(plan, sorties, limits), limits=limits, frame=frame, options=o,
-                        plan_extras={k: plan.route.extras.get(k) for k in ("battery_s", "battery_reserve")})
+                        plan_extras={**{k: plan.route.extras.get(k) for k in ("battery_s", "battery_reserve")},
+                                     "separation_m": (plan.route.extras.get("fleet") or {}).get("separation_m")})
 
 
 def _pick(value, plan: Plan, key: str, default: float) -> float:

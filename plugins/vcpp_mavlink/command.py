@@ -26,7 +26,10 @@ class UploadCommand(StageBase):
         parser.add_argument("--baud", type=int, default=57600, help="serial baud rate")
         parser.add_argument("--firmware", choices=("ardupilot", "px4"), default=None,
                             help="which plan file of a folder (a mission .toml: the dialect; default ardupilot)")
-        parser.add_argument("--sortie", type=int, default=1, help="which sortie (battery) to upload")
+        parser.add_argument("--vehicle", type=int, default=None,
+                            help="which vehicle's mission of a fleet plan (from 1); needed when the plan has several")
+        parser.add_argument("--sortie", type=int, default=None,
+                            help="which sortie (battery) of that vehicle (from 1); needed when it flies several")
         parser.add_argument("--timeout-s", type=float, default=1.5, help="per-message timeout")
         parser.add_argument("--retries", type=int, default=5, help="resends per message before giving up")
         parser.add_argument("--wait-s", type=float, default=10.0, help="how long to wait for the vehicle's heartbeat")
@@ -36,7 +39,7 @@ class UploadCommand(StageBase):
                                  "ceiling, FENCE_ALT_MAX = the plan's max_altitude_m); without it a warning lists them")
 
     def run(self, args: argparse.Namespace) -> int:
-        source = load_source(args.source, args.firmware, args.sortie)
+        source = load_source(args.source, args.firmware, args.sortie, args.vehicle)
         fence = None if args.no_fence or not source.fence_lat_lon else fence_items(source.fence_lat_lon)
         link = VehicleLink(args.connect, baud=args.baud, wait_s=args.wait_s)
         try:

@@ -56,25 +56,47 @@ class WplExporter(_FlightExporter):
 
 
 class GeoJsonExporter(_FlightExporter):
+    """<stem>.geojson: every sortie (a fleet's tagged with vehicle and sortie); a fleet adds
+    <stem>_vehicle<k>.geojson per vehicle, the map its pilot needs."""
+
     name: ClassVar[str] = "flight-geojson"
 
     def write(self, bundle, out_dir):
-        path = out_dir / f"{bundle.options.stem}.geojson"
-        mapfiles.write_json(path, mapfiles.geojson_document(bundle.sorties, bundle.frame, bundle.limits.geofence_m))
-        return [path]
+        fence = bundle.limits.geofence_m
+        paths = []
+        for suffix, sorties in _map_sets(bundle):
+            path = out_dir / f"{bundle.options.stem}{suffix}.geojson"
+            mapfiles.write_json(path, mapfiles.geojson_document(sorties, bundle.frame, fence))
+            paths.append(path)
+        return paths
 
 
 class KmlExporter(_FlightExporter):
+    """<stem>.kml: every sortie (a fleet's in one folder per vehicle); a fleet adds
+    <stem>_vehicle<k>.kml per vehicle."""
+
     name: ClassVar[str] = "flight-kml"
 
     def write(self, bundle, out_dir):
-        path = out_dir / f"{bundle.options.stem}.kml"
-        path.write_text(mapfiles.kml_text(bundle.sorties, bundle.frame, bundle.options.stem))
-        return [path]
+        paths = []
+        for suffix, sorties in _map_sets(bundle):
+            path = out_dir / f"{bundle.options.stem}{suffix}.kml"
+            path.write_text(mapfiles.kml_text(sorties, bundle.frame, f"{bundle.options.stem}{suffix}"))
+            paths.append(path)
+        return paths
+
+
+def _map_sets(bundle: FlightBundle) -> list[tuple[str, list]]:
+    """("", every sortie), then ("_vehicle<k>", vehicle k's sorties) for each fleet vehicle."""
+    return [("", bundle.sorties)] + [(f"_vehicle{v}", [bundle.sorties[i] for i in idx])
+                                     for v, idx in bundle.vehicles().items()]
 
 
 class SummaryExporter(_FlightExporter):
-    """mission_<firmware>_summary.json/.txt: items, distance, time, batteries, photos, clearance."""
+    """mission_<firmware>_summary.json/.txt: items, distance, time, batteries, photos, clearance,
+    per sortie (with its mission file's name and take-off time); a fleet's holds every vehicle
+    (the coordinator's view, with when the last vehicle lands) and adds
+    mission_<firmware>_vehicle<k>_summary.json/.txt per vehicle (its pilot's sorties and holds)."""
 
     name: ClassVar[str] = "mission-summary"
 
@@ -82,12 +104,19 @@ class SummaryExporter(_FlightExporter):
         extras = bundle.plan_extras
         doc = summary.summary_document(bundle.sorties, bundle.items, bundle.settings.firmware,
                                        bundle.safety, bundle.limits.clearance_m,
-                                       battery_s=extras.get("battery_s"), battery_reserve=extras.get("battery_reserve"))
-        stem = f"{bundle.options.stem}_{bundle.options.firmware}_summary"
-        json_path, text_path = out_dir / f"{stem}.json", out_dir / f"{stem}.txt"
-        mapfiles.write_json(json_path, doc)
-        text_path.write_text(summary.summary_text(doc))
-        return [json_path, text_path]
+                                       battery_s=extras.get("battery_s"), battery_reserve=extras.get("battery_reserve"),
+                                       missions=[bundle.name(s, "")[:-1] for s in bundle.sorties],
+                                       separation_m=extras.get("separation_m"))
+        stem = f"{bundle.options.stem}_{bundle.options.firmware}"
+        docs = [(f"{stem}_summary", doc)] + [(f"{stem}_vehicle{v}_summary", summary.vehicle_document(doc, v))
+                                             for v in bundle.vehicles()]
+        paths = []
+        for name, d in docs:
+            json_path, text_path = out_dir / f"{name}.json", out_dir / f"{name}.txt"
+            mapfiles.write_json(json_path, d)
+            text_path.write_text(summary.summary_text(d))
+            paths += [json_path, text_path]
+        return paths
 
 
 EXPORTERS = (QgcPlanExporter, WplExporter, GeoJsonExporter, KmlExporter, SummaryExporter)

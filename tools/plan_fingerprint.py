@@ -8,7 +8,9 @@ Usage:
 installed `vcpp` and records, per mission, the SHA-256 of its plan.json with the volatile
 keys removed (wall-clock timings, the mission file's absolute path, elapsed times) and the
 first differing top-level key when two fingerprints are compared. `diff` prints the
-missions whose fingerprints differ, and exits 1 if any does.
+missions whose fingerprints differ, and exits 1 if any does. A solver that stops on its
+wall-clock limit (status "timeout", e.g. mission 13's 5 s ILP) returns what it had found by
+then, so its plan can differ between an idle and a loaded machine: `diff` says so.
 """
 
 from __future__ import annotations
@@ -24,14 +26,16 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 VOLATILE_KEYS = {"timings_s", "mission_file", "elapsed_s", "subproblems_wall_s", "wall_s", "cpu_s"}
+VOLATILE_IN_INFO = {"time_s"}  # a solver's own stopwatch, under solver.info
 
 
-def strip_volatile(node):
+def strip_volatile(node, parent: str = ""):
     """The JSON tree without keys whose values are clocks or absolute paths."""
     if isinstance(node, dict):
-        return {k: strip_volatile(v) for k, v in node.items() if k not in VOLATILE_KEYS}
+        return {k: strip_volatile(v, k) for k, v in node.items()
+                if k not in VOLATILE_KEYS and not (parent == "info" and k in VOLATILE_IN_INFO)}
     if isinstance(node, list):
-        return [strip_volatile(v) for v in node]
+        return [strip_volatile(v, parent) for v in node]
     return node
 
 
@@ -39,7 +43,8 @@ def fingerprint(plan: dict) -> dict:
     """Whole-plan digest plus one digest per top-level key (to name what changed)."""
     clean = strip_volatile(plan)
     digest = lambda o: hashlib.sha256(json.dumps(o, sort_keys=True).encode()).hexdigest()[:16]
-    return {"sha256": digest(clean), "keys": {k: digest(v) for k, v in clean.items()}}
+    return {"sha256": digest(clean), "keys": {k: digest(v) for k, v in clean.items()},
+            "solver_status": (plan.get("solver") or {}).get("status")}
 
 
 def plan_mission(mission: Path, out_dir: Path) -> dict:
@@ -78,7 +83,9 @@ def diff(args) -> int:
         changed += 1
         keys = sorted(k for k in set(a.get("keys", {})) | set(b.get("keys", {}))
                       if a.get("keys", {}).get(k) != b.get("keys", {}).get(k))
-        print(f"{name}: exit {a.get('exit')} -> {b.get('exit')}; differing keys: {', '.join(keys) or '-'}")
+        timed = "timeout" in (a.get("solver_status"), b.get("solver_status"))
+        print(f"{name}: exit {a.get('exit')} -> {b.get('exit')}; differing keys: {', '.join(keys) or '-'}"
+              + ("; the solver stopped on its time limit (a plan that depends on machine load)" if timed else ""))
     print(f"{changed} of {len(set(before) | set(after))} missions differ")
     return 1 if changed else 0
 

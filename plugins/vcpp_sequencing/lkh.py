@@ -5,10 +5,21 @@ from __future__ import annotations
 import itertools
 
 import numpy as np
-from elkai import _elkai  # DistanceMatrix.solve_tsp passes only RUNS; we need MAX_TRIALS and SEED
+# elkai's private module: its public DistanceMatrix.solve_tsp passes only RUNS, and we need SEED,
+# MAX_TRIALS and PRECISION. `_elkai.solve_problem(params, problem)` is elkai 2.0.1's own entry
+# (LKH-3.0.8); pyproject.toml pins elkai to that version so a change of it cannot go unnoticed.
+from elkai import _elkai
 
 SCALE_MAX = 100_000
-"""Largest integer edge weight handed to LKH (its weights are integers)."""
+"""Largest integer edge weight handed to LKH for a TSP (its weights are integers)."""
+LKH_PRECISION = 100
+"""LKH's default PRECISION: it works on PRECISION x weight + penalties in C ints."""
+WEIGHT_TIMES_PRECISION_MAX = (2**31 - 1) // 4
+"""Largest weight x PRECISION that LKH-3.0.8 takes without overflow. It clips weights at
+INT_MAX / 2 / PRECISION and its ATSP transform adds the largest weight to every edge, so above
+that its C-int gains wrap and `LinKernighan.c:139: Assertion 'Gain % Precision == 0'` aborts the
+process (measured: an ATSP with half its weights at 2e7 aborts at PRECISION 100, runs at 10; at
+1e7 it runs). A further factor 2 is kept as margin."""
 BRUTE_FORCE_MAX = 7
 """Tours over at most this many nodes (besides home) are enumerated exactly instead."""
 
@@ -61,7 +72,8 @@ def gtsp_tour(matrix: np.ndarray, clusters: list[np.ndarray], *, runs: int = 1,
     for c in clusters:
         succ[start:start + len(c)] = start + (np.arange(len(c)) + 1) % len(c)
         start += len(c)
-    base = _integer_weights(matrix[np.ix_(nodes, nodes)], SCALE_MAX)
+    top = min(SCALE_MAX, WEIGHT_TIMES_PRECISION_MAX // (4 * (len(clusters) + 3)))
+    base = _integer_weights(matrix[np.ix_(nodes, nodes)], top)  # 4 big_m stays in range
     big_m = int(base.max()) * (len(clusters) + 2) + 1
     weights = base[succ, :] + big_m  # leaving i costs as leaving the node entered (succ(i))
     same = owner[:, None] == owner[None, :]
@@ -107,10 +119,24 @@ def _integer_weights(matrix: np.ndarray, top: int) -> np.ndarray:
     return np.rint(np.minimum(matrix, peak) * scale).astype(np.int64)
 
 
+def lkh_precision(weights: np.ndarray) -> int:
+    """LKH's PRECISION for these weights: its default 100, lowered so that the largest weight
+    times it stays in LKH's int range. Raises ValueError (instead of letting LKH abort the
+    process) when even PRECISION 1 would overflow."""
+    peak = int(weights.max()) if weights.size else 0
+    if peak < 0 or int(weights.min()) < 0:
+        raise ValueError(f"LKH weights must be >= 0, got a minimum of {int(weights.min())}")
+    if peak > WEIGHT_TIMES_PRECISION_MAX:
+        raise ValueError(f"LKH weight {peak} exceeds {WEIGHT_TIMES_PRECISION_MAX}, the largest LKH-3 "
+                         "can add without overflowing its C ints")
+    return max(1, min(LKH_PRECISION, WEIGHT_TIMES_PRECISION_MAX // max(peak, 1)))
+
+
 def _solve(weights: np.ndarray, *, runs: int, max_trials: int | None, seed: int) -> np.ndarray:
     n = len(weights)
     symmetric = bool(np.array_equal(weights, weights.T))
-    params = f"RUNS = {runs}\nPROBLEM_FILE = :stdin:\nSEED = {seed}\n"
+    params = (f"RUNS = {runs}\nPROBLEM_FILE = :stdin:\nSEED = {seed}\n"
+              f"PRECISION = {lkh_precision(weights)}\n")
     if max_trials is not None:
         params += f"MAX_TRIALS = {max_trials}\n"
     rows = "\n".join(" ".join(map(str, r)) for r in weights.tolist())

@@ -70,3 +70,34 @@ def test_small_tours_need_no_lkh():
     matrix = euclid(np.array([[0.0, 0], [1, 0], [5, 5]]))
     assert lkh.tsp_order(matrix[:1, :1]).tolist() == []
     assert sorted(lkh.tsp_order(matrix).tolist()) == [0, 1]
+
+
+GTSP_60_CLUSTERS = """
+import numpy as np
+from vcpp_sequencing.lkh import gtsp_tour
+rng = np.random.default_rng(0)
+pts = rng.random((60 * 6 + 1, 3)) * 100
+m = np.linalg.norm(pts[:, None] - pts[None], axis=2)
+order, nodes = gtsp_tour(m, [np.arange(i * 6, i * 6 + 6) for i in range(60)], max_trials=50)
+assert sorted(order.tolist()) == list(range(60))
+assert all(n // 6 == c for c, n in zip(order, nodes))
+print("ok")
+"""
+
+
+def test_gtsp_with_many_clusters_does_not_abort_lkh():
+    """60 clusters x 6 nodes: the Noon-Bean weights (4 M ~ 2.5e7) times LKH's default PRECISION
+    100 overflowed its C ints and the process died on `Assertion 'Gain % Precision == 0'`
+    (the arm's full-IK GTSP). Run in a child so a regression fails this test, not the worker."""
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, "-c", GTSP_60_CLUSTERS], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-500:]
+
+
+def test_lkh_precision_keeps_weights_in_range():
+    assert lkh.lkh_precision(np.full((3, 3), 100_000)) == 100  # TSP weights: LKH's default
+    assert lkh.lkh_precision(np.full((3, 3), 25_000_000)) == lkh.WEIGHT_TIMES_PRECISION_MAX // 25_000_000
+    with pytest.raises(ValueError, match="exceeds"):
+        lkh.lkh_precision(np.full((3, 3), lkh.WEIGHT_TIMES_PRECISION_MAX + 1))

@@ -16,7 +16,7 @@ TWO_PI = 2.0 * np.pi
 
 class ArmIK:
     """IK of the arm joints (not the turntable). ``calibration``: a file for
-    ``vcpp.model.kinematics.CalibratedKinematics``; solutions are then refined numerically so the
+    ``vcpp_algorithms.kinematics.CalibratedKinematics``; solutions are then refined numerically so the
     calibrated model (with ``payload_kg``) reaches the pose, seeded by the nominal solutions."""
 
     def __init__(self, arm: Arm, *, restarts: int = 16, calibration: Path | None = None,
@@ -104,7 +104,7 @@ class ArmIK:
 
 def _load_calibration(path: Path, arm: Arm):
     """The calibrated model of the flange pose; its joints must be the arm's, in order."""
-    from vcpp.model.kinematics import CalibratedKinematics
+    from vcpp_algorithms.kinematics import CalibratedKinematics
 
     model = CalibratedKinematics.load(path)
     names = list(arm.joint_names[: arm.n_arm])

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vcpp.errors import InputFileError
-from vcpp.model.kinematics import CalibratedKinematics
+from vcpp_algorithms.kinematics import CalibratedKinematics
 
 from vcpp_calib.gp import fit_residual
 from vcpp_calib.measurements import Measurements

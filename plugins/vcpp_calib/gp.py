@@ -23,7 +23,7 @@ import scipy.linalg as sla
 from scipy.optimize import minimize
 from threadpoolctl import threadpool_limits
 
-from vcpp.model.kinematics import CalibratedKinematics, ResidualGP
+from vcpp_algorithms.kinematics import CalibratedKinematics, ResidualGP
 
 from vcpp_calib.measurements import Measurements
 from vcpp_calib.poe import pose_errors

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from vcpp.model.kinematics import CalibratedKinematics, adjoint, exp6, log6
+from vcpp_algorithms.kinematics import CalibratedKinematics, adjoint, exp6, log6
 
 from vcpp_calib.measurements import Measurements
 

@@ -7,7 +7,7 @@ from pathlib import Path
 import pinocchio as pin
 
 from vcpp.errors import InputFileError
-from vcpp.model.kinematics import CalibratedKinematics
+from vcpp_algorithms.kinematics import CalibratedKinematics
 
 DATA = Path(__file__).parent / "data"
 ROBOTS = {"irb4400": DATA / "abb_irb4400.urdf"}

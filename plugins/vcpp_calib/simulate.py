@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from vcpp.model.kinematics import CalibratedKinematics, exp6, log6
+from vcpp_algorithms.kinematics import CalibratedKinematics, exp6, log6
 
 from vcpp_calib.measurements import Measurements
 

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from typing import Literal
 
 from vcpp.options import Options
-from vcpp.rkga import RkgaConfig
+from vcpp_algorithms.rkga import RkgaConfig
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -10,7 +10,7 @@ from typing import ClassVar
 import numpy as np
 
 from vcpp.options import Options
-from vcpp.rkga import RkgaConfig, keys_for_order, minimise
+from vcpp_algorithms.rkga import RkgaConfig, keys_for_order, minimise
 from vcpp.stages.base import StageBase, StageContext
 from vcpp.stages.solver import CoverProblem, Selection
 

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from vcpp.errors import InputFileError
-from vcpp.model.kinematics import CalibratedKinematics
+from vcpp_algorithms.kinematics import CalibratedKinematics
 from vcpp_arm.ik import ArmIK
 from vcpp_arm.robot import DEFAULT_URDF, homogeneous, load_arm
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from vcpp.cli import main
-from vcpp.model.kinematics import CalibratedKinematics
+from vcpp_algorithms.kinematics import CalibratedKinematics
 from vcpp_calib.measurements import read_csv
 
 

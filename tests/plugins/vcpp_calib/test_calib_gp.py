@@ -4,7 +4,7 @@ import pytest
 from sklearn.gaussian_process import GaussianProcessRegressor
 from threadpoolctl import threadpool_limits
 
-from vcpp.model.kinematics import ResidualGP
+from vcpp_algorithms.kinematics import ResidualGP
 from vcpp_calib.gp import MarginalLikelihood, fit_residual, thesis_kernel_sklearn
 from vcpp_calib.calibrate import fit, position_errors_mm
 

@@ -4,7 +4,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from vcpp.model.kinematics import CalibratedKinematics
+from vcpp_algorithms.kinematics import CalibratedKinematics
 from vcpp_calib.calibrate import position_errors_mm
 from vcpp_calib.measurements import read_csv
 

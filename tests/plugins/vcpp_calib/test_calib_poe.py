@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from vcpp.model.kinematics import CalibratedKinematics
+from vcpp_algorithms.kinematics import CalibratedKinematics
 from vcpp_calib.calibrate import position_errors_mm
 from vcpp_calib.poe import identify, pose_errors
 from vcpp_calib.simulate import Simulator
@@ -69,7 +69,7 @@ def test_base_and_tool_errors_alone_are_recovered_exactly(irb4400):
 
 
 def test_identification_on_a_generic_urdf_with_a_prismatic_joint(tmp_path):
-    from .test_calib_kinematics import RPR_URDF as urdf_text
+    from ..vcpp_algorithms.test_kinematics import RPR_URDF as urdf_text
     from vcpp_calib.measurements import Measurements
     from vcpp_calib.simulate import perturbed
 
@@ -87,7 +87,7 @@ def test_identification_on_a_generic_urdf_with_a_prismatic_joint(tmp_path):
 
 def test_converges_from_a_far_off_measurement_frame(irb4400, exact_sim):
     """Tracker frame 2.3 m and 40 deg away from the robot base: the base frame absorbs it."""
-    from vcpp.model.kinematics import exp6
+    from vcpp_algorithms.kinematics import exp6
     from vcpp_calib.measurements import Measurements
 
     tracker = exp6([2.0, -1.0, 0.3, 0.0, 0.0, np.radians(40)])

@@ -1,4 +1,4 @@
-"""vcpp.model.kinematics: the POE model equals pinocchio's FK, survives save/load, rejects bad files."""
+"""vcpp_algorithms.kinematics: the POE model equals pinocchio's FK, survives save/load, rejects bad files."""
 import json
 
 import numpy as np
@@ -6,7 +6,7 @@ import pinocchio as pin
 import pytest
 
 from vcpp.errors import InputFileError
-from vcpp.model.kinematics import CalibratedKinematics, ResidualGP, exp6, log6
+from vcpp_algorithms.kinematics import CalibratedKinematics, ResidualGP, exp6, log6
 from vcpp_calib.robots import ROBOTS
 
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from vcpp.rkga import RkgaConfig, keys_for_order, minimise
+from vcpp_algorithms.rkga import RkgaConfig, keys_for_order, minimise
 
 
 def inversions(pop: np.ndarray) -> np.ndarray:

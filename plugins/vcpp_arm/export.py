@@ -8,6 +8,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from vcpp.atomic import atomic_open
 from vcpp.errors import UnsafePlanError
 from vcpp.model.plan import Plan
 from vcpp.options import Options
@@ -141,7 +142,6 @@ def _nums(values) -> str:
 
 
 def _write(path: Path, text: str) -> Path:
-    tmp = path.with_suffix(path.suffix + ".tmp")
-    tmp.write_text(text)
-    tmp.replace(path)
+    with atomic_open(path) as fh:
+        fh.write(text)
     return path

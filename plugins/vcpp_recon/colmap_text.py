@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from vcpp.atomic import atomic_open
 from vcpp.model.camera import Camera
 from vcpp.model.viewpoints import Viewpoints
 
@@ -47,8 +48,7 @@ def write_model_text(camera: Camera, viewpoints: Viewpoints, names: list[str], o
     paths = []
     for file_name, text in model_text(camera, viewpoints, names).items():
         path = out_dir / file_name
-        tmp = path.with_name(path.name + ".tmp")
-        tmp.write_text(text)
-        tmp.replace(path)
+        with atomic_open(path) as fh:
+            fh.write(text)
         paths.append(path)
     return paths

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
+from vcpp.atomic import atomic_open
 from vcpp.model.patches import Patches
 
 
@@ -25,7 +26,6 @@ def write_completeness_ply(patches: Patches, completeness: np.ndarray, path: Pat
     faces = np.arange(len(vertices)).reshape(-1, 3)
     mesh = trimesh.Trimesh(vertices, faces, face_colors=completeness_colours(completeness),
                            process=False)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_bytes(mesh.export(file_type="ply"))
-    tmp.replace(path)
+    with atomic_open(path, binary=True) as fh:
+        fh.write(mesh.export(file_type="ply"))
     return path

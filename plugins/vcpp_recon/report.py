@@ -6,6 +6,7 @@ import json
 from pathlib import Path
 from typing import Any
 
+from vcpp.atomic import atomic_open
 
 
 def verdict(metrics: dict[str, Any], *, min_registered_ratio: float, min_placed_ratio: float,
@@ -93,9 +94,8 @@ def summary_lines(name: str, metrics: dict[str, Any], reasons: list[str],
 
 
 def write_json(path: Path, data: dict[str, Any]) -> Path:
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(data, indent=1))
-    tmp.replace(path)
+    with atomic_open(path) as fh:
+        fh.write(json.dumps(data, indent=1))
     return path
 
 

@@ -19,11 +19,12 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Callable, Literal
 
 import numpy as np
 
+from vcpp.options import Options
 from vcpp.progress import current
 
 Fitness = Callable[[np.ndarray], "np.ndarray | tuple[np.ndarray, np.ndarray]"]
@@ -33,33 +34,25 @@ StopReason = Literal["generations", "stall", "time", "target"]
 
 
 @dataclass(frozen=True, kw_only=True)
-class RkgaConfig:
-    """BRKGA parameters (thesis ch. 4: 2,000 chromosomes, 240 generations, mutants 0.3, crossover 0.7).
-
-    population       : chromosomes per generation
-    generations      : generations after the initial one (upper bound)
-    elite_fraction   : share of the population kept unchanged each generation
-    mutant_fraction  : share replaced by fresh random chromosomes each generation
-    crossover_prob   : probability that an offspring gene comes from its elite parent (> 0.5 biases
-                       towards the elite)
-    initial_fraction : share of the initial population drawn around ``initial`` (if given)
-    initial_sigma    : std of the Gaussian noise added to ``initial`` keys, as a fraction of
-                       ``high - low``
-    stall_generations: stop after this many generations without improvement (None: never)
-    time_limit_s     : stop after this wall time (checked between generations; None: never)
-    target_cost      : stop as soon as the best cost is <= this (e.g. a known lower bound)
-    """
+class GaParameters(Options):
+    """The BRKGA's search parameters, declared once: the engine's ``RkgaConfig`` and every GA
+    solver's ``Options`` extend this table (a solver may change a default, e.g. stop on a stall).
+    Defaults are the thesis's (ch. 4: 2,000 chromosomes, 240 generations, mutants 0.3, crossover 0.7)."""
 
     population: int = 2000
+    """chromosomes per generation"""
     generations: int = 240
+    """generations after the initial one (an upper bound)"""
     elite_fraction: float = 0.2
+    """share of the population kept unchanged each generation"""
     mutant_fraction: float = 0.3
+    """share replaced by fresh random chromosomes each generation"""
     crossover_prob: float = 0.7
-    initial_fraction: float = 0.5
-    initial_sigma: float = 0.1
+    """probability that an offspring gene comes from its elite parent (> 0.5 biases towards the elite)"""
     stall_generations: int | None = None
+    """stop after this many generations without improvement (none: never)"""
     time_limit_s: float | None = None
-    target_cost: float | None = None
+    """stop after this wall time, checked between generations (none: never)"""
 
     def __post_init__(self) -> None:
         _need(self.population >= 2, "population", f"must be >= 2, got {self.population}")
@@ -69,12 +62,35 @@ class RkgaConfig:
         _need(self.elite_fraction + self.mutant_fraction < 1, "mutant_fraction",
               f"elite_fraction + mutant_fraction must be < 1, got {self.elite_fraction + self.mutant_fraction:g}")
         _need(0 <= self.crossover_prob <= 1, "crossover_prob", f"must be in [0, 1], got {self.crossover_prob}")
-        _need(0 <= self.initial_fraction <= 1, "initial_fraction", f"must be in [0, 1], got {self.initial_fraction}")
-        _need(self.initial_sigma >= 0, "initial_sigma", f"must be >= 0, got {self.initial_sigma}")
         _need(self.stall_generations is None or self.stall_generations >= 1, "stall_generations",
               f"must be >= 1, got {self.stall_generations}")
         _need(self.time_limit_s is None or self.time_limit_s > 0, "time_limit_s",
               f"must be > 0, got {self.time_limit_s}")
+
+    def config(self, **engine) -> RkgaConfig:
+        """The engine configuration with these parameters (``engine``: the seeding and target fields)."""
+        return RkgaConfig(**{f.name: getattr(self, f.name) for f in fields(GaParameters)}, **engine)
+
+
+@dataclass(frozen=True, kw_only=True)
+class RkgaConfig(GaParameters):
+    """The engine's whole configuration: the search parameters plus how the first population is
+    seeded and when a known bound ends the search.
+
+    initial_fraction : share of the initial population drawn around ``initial`` (if given)
+    initial_sigma    : std of the Gaussian noise added to ``initial`` keys, as a fraction of
+                       ``high - low``
+    target_cost      : stop as soon as the best cost is <= this (e.g. a known lower bound)
+    """
+
+    initial_fraction: float = 0.5
+    initial_sigma: float = 0.1
+    target_cost: float | None = None
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        _need(0 <= self.initial_fraction <= 1, "initial_fraction", f"must be in [0, 1], got {self.initial_fraction}")
+        _need(self.initial_sigma >= 0, "initial_sigma", f"must be >= 0, got {self.initial_sigma}")
 
     @property
     def n_elite(self) -> int:

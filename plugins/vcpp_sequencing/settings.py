@@ -6,7 +6,8 @@ from dataclasses import dataclass
 from typing import Literal
 
 from vcpp.options import Options
-from vcpp_algorithms.rkga import RkgaConfig
+
+from vcpp_algorithms.rkga import GaParameters
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -24,30 +25,16 @@ class CostOptions(Options):
 
 
 @dataclass(frozen=True, kw_only=True)
-class GaOptions(CostOptions):
-    """BRKGA parameters; defaults are the thesis's (ch. 4: 2,000 chromosomes, 240 generations,
-    mutation 0.3, crossover 0.7) except an early stop after ``stall_generations`` without
-    improvement (ch. 7.4.4: the GA converges before 100 generations)."""
+class GaOptions(GaParameters, CostOptions):
+    """BRKGA parameters (declared in ``GaParameters``) and the cost options; the thesis's
+    defaults except an early stop after ``stall_generations`` without improvement (ch. 7.4.4:
+    the GA converges before 100 generations)."""
 
-    population: int = 2000
-    generations: int = 240
-    elite_fraction: float = 0.2
-    mutant_fraction: float = 0.3
-    crossover_prob: float = 0.7
     stall_generations: int | None = 40
-    time_limit_s: float | None = None
 
     def __post_init__(self) -> None:
-        super().__post_init__()
-        self.config()  # RkgaConfig validates the GA parameters with field-named messages
-
-    def config(self, time_limit_s: float | None = None) -> RkgaConfig:
-        return RkgaConfig(
-            population=self.population, generations=self.generations,
-            elite_fraction=self.elite_fraction, mutant_fraction=self.mutant_fraction,
-            crossover_prob=self.crossover_prob, stall_generations=self.stall_generations,
-            time_limit_s=time_limit_s if time_limit_s is not None else self.time_limit_s,
-        )
+        CostOptions.__post_init__(self)
+        GaParameters.__post_init__(self)
 
 
 @dataclass(frozen=True, kw_only=True)

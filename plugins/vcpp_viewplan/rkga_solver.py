@@ -9,11 +9,10 @@ from typing import ClassVar
 
 import numpy as np
 
-from vcpp.options import Options
-from vcpp_algorithms.rkga import RkgaConfig, keys_for_order, minimise
 from vcpp.stages.base import StageBase, StageContext
 from vcpp.stages.solver import CoverProblem, Selection
 
+from vcpp_algorithms.rkga import GaParameters, RkgaConfig, keys_for_order, minimise
 from vcpp_viewplan.cover import CoverTarget, as_csr, prune
 from vcpp_viewplan.decoder import decode_order, prefix_lengths, sorted_prefix
 from vcpp_viewplan.warm import greedy_start
@@ -32,22 +31,17 @@ class RkgaSolver(StageBase):
     conformance_options: ClassVar[dict] = {"population": 40, "generations": 5}
 
     @dataclass(frozen=True, kw_only=True)
-    class Options(Options):
-        population: int = 2000
-        generations: int = 240
-        elite_fraction: float = 0.2
-        mutant_fraction: float = 0.3
-        crossover_prob: float = 0.7
-        initial_fraction: float = 0.5
-        initial_swaps: float = 2.0
+    class Options(GaParameters):
         stall_generations: int | None = 40
         time_limit_s: float | None = 300.0
+        initial_fraction: float = 0.5
+        initial_swaps: float = 2.0
         cap_slack: float = 1.3
         polish: int = 32
         prune: bool = True
 
         def __post_init__(self) -> None:
-            self.config()  # RkgaConfig validates the GA fields, naming them
+            super().__post_init__()  # the GA fields, named in the messages
             if self.cap_slack < 1.0:
                 raise ValueError(f"cap_slack: must be >= 1, got {self.cap_slack}")
             if not 0.0 < self.initial_fraction <= 1.0:
@@ -58,13 +52,7 @@ class RkgaSolver(StageBase):
                 raise ValueError(f"polish: must be >= 0, got {self.polish}")
 
         def config(self) -> RkgaConfig:
-            return RkgaConfig(
-                population=self.population, generations=self.generations,
-                elite_fraction=self.elite_fraction, mutant_fraction=self.mutant_fraction,
-                crossover_prob=self.crossover_prob, initial_fraction=0.0, initial_sigma=0.0,
-                stall_generations=self.stall_generations,
-                time_limit_s=self.time_limit_s,
-            )
+            return super().config(initial_fraction=0.0, initial_sigma=0.0)  # seeded by ``near`` instead
 
     def solve(self, problem: CoverProblem, ctx: StageContext) -> Selection:
         start = time.perf_counter()

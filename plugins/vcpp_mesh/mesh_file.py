@@ -11,7 +11,6 @@ import trimesh
 
 from vcpp.errors import InputFileError
 from vcpp.model.scene import Scene
-from vcpp.options import Options
 from vcpp.stages import StageBase, StageContext
 
 from vcpp_mesh.diagnosis import diagnose_and_repair
@@ -30,32 +29,17 @@ class MeshTarget(StageBase):
     conformance_options: ClassVar[dict] = {"file": str(EXAMPLE_MESH), "height_m": 3.0}
 
     @dataclass(frozen=True, kw_only=True)
-    class Options(Options):
+    class Options(Placement):
         file: str
-        scale: float | tuple[float, float, float] = 1.0
-        height_m: float | None = None
-        rotate_deg: tuple[float, float, float] = (0.0, 0.0, 0.0)
-        translate_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
-        on_ground: bool = True
-        center_xy: bool = True
         ground: bool = True
         ground_z_m: float = 0.0
-
-        def __post_init__(self) -> None:
-            scales = np.atleast_1d(self.scale)
-            if np.any(scales <= 0):
-                raise ValueError(f"scale must be positive, got {self.scale}")
-            if self.height_m is not None and self.height_m <= 0:
-                raise ValueError(f"height_m must be positive, got {self.height_m}")
 
     def build(self, ctx: StageContext) -> Scene:
         o = self.options
         path = ctx.resolve(o.file)
         ground = o.ground_z_m if o.ground else None
         repaired, diagnosis = diagnose_and_repair(read_mesh(path), path.name)
-        mesh = place(repaired, Placement(scale=o.scale, height_m=o.height_m, rotate_deg=o.rotate_deg,
-                                                translate_m=o.translate_m, on_ground=o.on_ground,
-                                                center_xy=o.center_xy), ground)
+        mesh = place(repaired, o, ground)
         extents = "extents " + " x ".join(f"{e:.2f}" for e in mesh.extents) + " m"
         return Scene(targets=(mesh,), ground_z_m=ground, target_names=(path.stem,),
                      info={"summary_lines": [diagnosis.line(path.name) + f"; {extents}"],

@@ -7,12 +7,15 @@ from dataclasses import dataclass
 import numpy as np
 import trimesh
 
+from vcpp.options import Options
+
 
 @dataclass(frozen=True, kw_only=True)
-class Placement:
+class Placement(Options):
     """``scale`` multiplies; ``height_m`` (when set) rescales uniformly to that height instead;
     rotations in degrees about x, y, z (applied in that order); ``on_ground`` puts the lowest
-    point at ``ground_z_m`` and ``center_xy`` centres the footprint on ``translate_m``."""
+    point at ``ground_z_m`` and ``center_xy`` centres the footprint on ``translate_m``.
+    Declared once: the mesh target's options extend it."""
 
     scale: float | tuple[float, float, float] = 1.0
     height_m: float | None = None
@@ -20,6 +23,13 @@ class Placement:
     translate_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
     on_ground: bool = True
     center_xy: bool = True
+
+    def __post_init__(self) -> None:
+        scales = np.atleast_1d(self.scale)
+        if np.any(scales <= 0):
+            raise ValueError(f"scale must be positive, got {self.scale}")
+        if self.height_m is not None and self.height_m <= 0:
+            raise ValueError(f"height_m must be positive, got {self.height_m}")
 
 
 def place(mesh: trimesh.Trimesh, p: Placement, ground_z_m: float | None) -> trimesh.Trimesh:

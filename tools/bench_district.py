@@ -74,6 +74,7 @@ def balance_bound(cpu_s: list[float], workers: int) -> float:
 
 def main() -> None:
     from vcpp_district.decompose import decompose
+    from vcpp_district.options import DistrictOptions
     from vcpp_district.planner import plan_district
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -84,7 +85,7 @@ def main() -> None:
     m = mission(args.target_patches)
 
     t0 = time.perf_counter()
-    plan = plan_district(m, workers=2)
+    plan = plan_district(m, options=DistrictOptions(workers=2))
     end_to_end_s = time.perf_counter() - t0
     d = plan.info["district"]
     n_buildings = plan.scene.info["import_summary"]["targets"]

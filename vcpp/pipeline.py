@@ -12,7 +12,7 @@ import numpy as np
 
 from vcpp import __version__
 from vcpp.errors import MissionError, StageError
-from vcpp.model.mission import Mission, StageSpec
+from vcpp.model.mission import PLANNER_TABLES, Mission, StageSpec
 from vcpp.model.plan import Coverage, Plan
 from vcpp.model.viewpoints import Viewpoints
 from vcpp.options import parse_options
@@ -75,6 +75,11 @@ def build_scene(mission: Mission, stages: dict[str, Any], ctx: StageContext):
 def run(mission: Mission, plugins: Plugins | None = None, progress: Progress | None = None) -> Plan:
     """Plan a mission end to end (no files written; see vcpp.outputs.write_outputs)."""
     plugins = plugins or load_plugins()
+    for table in PLANNER_TABLES:  # e.g. [district]: the plugin command of that name plans it
+        if table in mission.raw:
+            if table not in plugins.commands.names():
+                raise MissionError(table, f"no plugin plans [{table}] missions (see `vcpp plugins`)")
+            return plugins.commands.get(table)().plan_mission(mission, plugins, progress)
     stages = build_stages(mission, plugins)
     ctx = context(mission, progress)
     timer = Timer()

@@ -1,39 +1,54 @@
-"""`vcpp district MISSION -o DIR`: plan a many-building mission as independent sub-problems on Dask."""
+"""`vcpp district MISSION -o DIR`: `vcpp plan` for a mission planned as a district, with the
+[district] table's scheduler / workers overridable from the command line."""
 
 from __future__ import annotations
 
 import argparse
-from dataclasses import dataclass
+import dataclasses
 from pathlib import Path
 from typing import ClassVar
 
-from vcpp.options import Options
+from vcpp.errors import InputFileError
+from vcpp.options import parse_options
 from vcpp.progress import Progress
 from vcpp.stages.base import StageBase
 
 from vcpp_district.engine import stderr_report
+from vcpp_district.options import DistrictOptions
 
 
 class DistrictCommand(StageBase):
     """Each target mesh of the mission's scene (a building, or touching buildings merged) is
     sampled, seen and covered on its own as a Dask task; the covers are then merged over the
-    whole district and one route is planned. Outputs and checks as for `vcpp plan`."""
+    whole district and one route is planned. Outputs and checks as for `vcpp plan`. A mission
+    with a [district] table is planned the same way by `vcpp plan` (``plan_mission``)."""
 
     name: ClassVar[str] = "district"
     help: ClassVar[str] = "plan a district (many buildings) as parallel sub-problems on Dask"
-
-    @dataclass(frozen=True, kw_only=True)
-    class Options(Options):
-        pass
+    Options: ClassVar[type[DistrictOptions]] = DistrictOptions
 
     def add_arguments(self, parser: argparse.ArgumentParser) -> None:
         parser.add_argument("mission", type=Path, help="the mission file (TOML); its target holds the district's buildings")
         parser.add_argument("-o", "--out", type=Path, required=True, help="folder for plan.json and the exporters' files")
         parser.add_argument("--scheduler", default=None,
                             help="Dask scheduler address (tcp://HOST:PORT), or 'serial' to run in this process; "
-                                 "default: the Dask config's scheduler-address, else an embedded LocalCluster")
-        parser.add_argument("--workers", type=int, default=2, help="processes of the embedded LocalCluster")
+                                 "default: the mission's [district] scheduler, the Dask config's scheduler-address, "
+                                 "else an embedded LocalCluster")
+        parser.add_argument("--workers", type=int, default=None,
+                            help="processes of the embedded LocalCluster (default: [district] workers, else 2)")
         parser.add_argument("--quiet", action="store_true", help="no progress lines")
+
+    def plan_mission(self, mission, plugins, progress: Progress | None = None, report=None, **overrides):
+        """The district plan of ``mission`` (its [district] table, less ``overrides`` that are
+        not None); ``progress`` shows a bar of buildings done / total, ``report`` gets each."""
+        from vcpp_district.planner import plan_district
+
+        options = parse_options(DistrictOptions, mission.raw.get("district"), "district")
+        try:
+            options = dataclasses.replace(options, **{k: v for k, v in overrides.items() if v is not None})
+        except ValueError as exc:
+            raise InputFileError(f"--{exc}") from None
+        return plan_district(mission, plugins, options, progress, report)
 
     def run(self, args: argparse.Namespace) -> int:
         from vcpp.model.mission import load_mission
@@ -41,13 +56,12 @@ class DistrictCommand(StageBase):
         from vcpp.pipeline import context
         from vcpp.plugins import load_plugins
         from vcpp.report import plan_summary
-        from vcpp_district.planner import plan_district
 
         plugins = load_plugins()
         mission = load_mission(args.mission)
         progress = Progress.auto(args.quiet)
-        plan = plan_district(mission, plugins, args.scheduler, args.workers, progress,
-                             None if args.quiet else stderr_report)
+        plan = self.plan_mission(mission, plugins, progress, None if args.quiet else stderr_report,
+                                 scheduler=args.scheduler, workers=args.workers)
         write_outputs(plan, args.out, plugins)
         print(plan_summary(plan, args.out))
         d = plan.info["district"]

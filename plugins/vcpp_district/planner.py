@@ -5,6 +5,7 @@ from __future__ import annotations
 import time
 
 from vcpp import __version__
+from vcpp.errors import MissionError
 from vcpp.model.mission import Mission
 from vcpp.model.plan import Plan
 from vcpp.pipeline import Timer, build_scene, build_stages, context
@@ -14,23 +15,29 @@ from vcpp.progress import Progress
 from vcpp_district.decompose import decompose
 from vcpp_district.engine import Report, run_subproblems
 from vcpp_district.merge import merge_and_route
+from vcpp_district.options import DistrictOptions
 
 
-def plan_district(mission: Mission, plugins: Plugins | None = None, scheduler: str | None = None,
-                  workers: int = 2, progress: Progress | None = None, report: Report | None = None) -> Plan:
-    """The district plan; the same for any ``scheduler`` / ``workers`` given the mission's seed."""
+def plan_district(mission: Mission, plugins: Plugins | None = None, options: DistrictOptions | None = None,
+                  progress: Progress | None = None, report: Report | None = None) -> Plan:
+    """The district plan; the same for any ``options.scheduler`` / ``workers`` given the mission's seed."""
     plugins = plugins or load_plugins()
+    options = options or DistrictOptions()
     stages = build_stages(mission, plugins)
     ctx = context(mission, progress)
     timer = Timer()
     with timer("target"):
         scene = build_scene(mission, stages, ctx)
-    reach_m = mission.camera.depth_max_m + float(getattr(stages["platform"].options, "clearance_m", 0.0))
+    least_m = mission.camera.depth_max_m + float(getattr(stages["platform"].options, "clearance_m", 0.0))
+    if options.reach_m is not None and options.reach_m < least_m:
+        raise MissionError("district.reach_m", f"{options.reach_m:g} m is less than the camera's depth_max_m + the "
+                           f"platform's clearance_m ({least_m:g} m): sub-problems would miss occluders")
+    reach_m = options.reach_m or least_m
     with timer("decompose"):
         subs = decompose(scene, reach_m)
     t0 = time.perf_counter()
     with timer("subproblems"):
-        results, how = run_subproblems(mission, subs, scheduler, workers, progress, report)
+        results, how = run_subproblems(mission, subs, options.scheduler, options.workers, progress, report)
     sub_wall_s = time.perf_counter() - t0
     patches, pooled, visibility, selection, route, coverage = merge_and_route(
         mission, stages, scene, results, ctx, timer)

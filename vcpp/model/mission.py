@@ -17,8 +17,11 @@ STAGE_KEYS = ("target", "patches", "sampler", "visibility", "solver", "platform"
 DEFAULT_STAGES = {"patches": "uniform", "visibility": "pinhole", "solver": "greedy",
                   "platform": "multirotor"}
 DEFAULT_OUTPUTS = ("plan-json", "viewpoints-csv", "coverage-ply")
-TOP_KEYS = set(STAGE_KEYS) | {"seed", "camera", "requirement", "outputs", "checks", "origin",
-                              "name", "description"}
+PLANNER_TABLES = ("district",)
+"""Top-level tables that hand the whole mission to the plugin command of that name (its
+``plan_mission(mission, plugins, progress) -> Plan``), e.g. [district] to vcpp_district."""
+TOP_KEYS = set(STAGE_KEYS) | set(PLANNER_TABLES) | {"seed", "camera", "requirement", "outputs", "checks",
+                                                    "origin", "name", "description"}
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -3,6 +3,7 @@ LocalCluster and on a real `dask scheduler` + two `dask worker` processes on 127
 
 from __future__ import annotations
 
+import json
 import os
 import socket
 import subprocess
@@ -14,28 +15,15 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from vcpp.model.mission import parse_mission
+from vcpp.cli import main
+from vcpp.model.mission import load_mission
 from vcpp_district.decompose import decompose
+from vcpp_district.options import DistrictOptions
 from vcpp_district.planner import plan_district
 
-HELSINKI = Path(__file__).resolve().parents[4] / "shared" / "data" / "osm" / "helsinki" / "Helsinki.osm.pbf"
-# three Senate Square blocks: the cathedral (11 touching parts -> 1 solid) and its neighbours
-BBOX = [60.1695, 24.9505, 60.1705, 24.9525]
-
-
-def _mission(tmp_path, **target):
-    raw = {
-        "seed": 7,
-        "target": {"name": "osm", "file": str(HELSINKI), "bbox_latlon_deg": BBOX, **target},
-        "camera": {"width_px": 3000, "height_px": 2000, "focal_35mm_mm": 20.0, "depth_min_m": 2.0,
-                   "depth_max_m": 30.0, "max_incidence_deg": 75.0},
-        "requirement": {"multiplicity": 1, "ratio": 0.9},
-        "patches": {"name": "uniform", "target_patches": 200},
-        "sampler": {"name": "offset", "distance_m": 10.0},
-        "solver": {"name": "greedy"},
-        "platform": {"name": "multirotor", "clearance_m": 3.0, "min_altitude_m": 3.0},
-    }
-    return parse_mission(raw, tmp_path / "district.toml")
+ROOT = Path(__file__).resolve().parents[3]
+MISSION = ROOT / "missions" / "23_helsinki_district_dask.toml"  # three Senate Square blocks, [district] on Dask
+SERIAL = DistrictOptions(scheduler="serial")
 
 
 def _fingerprint(plan):
@@ -45,8 +33,8 @@ def _fingerprint(plan):
 
 @pytest.fixture(scope="module")
 def serial(tmp_path_factory):
-    mission = _mission(tmp_path_factory.mktemp("district"))
-    return mission, plan_district(mission, scheduler="serial")
+    mission = load_mission(MISSION)
+    return mission, plan_district(mission, options=SERIAL)
 
 
 def test_decomposition_gives_one_subproblem_per_target_mesh_with_its_occluders(serial):
@@ -80,7 +68,7 @@ def test_merge_covers_the_district_with_fewer_viewpoints_than_the_sub_covers(ser
 def test_embedded_local_cluster_gives_the_serial_plan(serial):
     mission, plan = serial
     seen = []
-    dask_plan = plan_district(mission, scheduler=None, workers=2, report=lambda d, t, n: seen.append((d, t)))
+    dask_plan = plan_district(mission, options=DistrictOptions(workers=2), report=lambda d, t, n: seen.append((d, t)))
     assert dask_plan.info["district"]["engine"] == "dask-local" and dask_plan.info["district"]["workers"] == 2
     assert _fingerprint(dask_plan) == _fingerprint(plan)
     n = plan.info["district"]["subproblems"]
@@ -108,7 +96,7 @@ def test_real_scheduler_and_two_workers_on_loopback_give_the_serial_plan(serial,
                                            "--host", "127.0.0.1", "--no-dashboard"], env=env,
                                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
         _wait_for_workers(address, 2)
-        remote = plan_district(mission, scheduler=address)
+        remote = plan_district(mission, options=DistrictOptions(scheduler=address))
         assert remote.info["district"]["engine"] == "dask" and remote.info["district"]["workers"] == 2
         assert _fingerprint(remote) == _fingerprint(plan)
     finally:
@@ -137,25 +125,14 @@ def test_unreachable_scheduler_is_one_clear_error(serial):
 
     mission, _ = serial
     with pytest.raises(InputFileError, match="no Dask scheduler answers there"):
-        plan_district(mission, scheduler=f"tcp://127.0.0.1:{_free_port()}")
-
-
-def _mission_file(tmp_path) -> Path:
-    lines = ["seed = 7", "[target]", 'name = "osm"', f'file = "{HELSINKI}"', f"bbox_latlon_deg = {BBOX}",
-             "[camera]", "width_px = 3000", "height_px = 2000", "focal_35mm_mm = 20.0", "depth_min_m = 2.0",
-             "depth_max_m = 30.0", "max_incidence_deg = 75.0", "[requirement]", "ratio = 0.9",
-             "[patches]", 'name = "uniform"', "target_patches = 200", "[sampler]", 'name = "offset"',
-             "distance_m = 10.0", "[platform]", 'name = "multirotor"', "clearance_m = 3.0", "min_altitude_m = 3.0"]
-    path = tmp_path / "district.toml"
-    path.write_text("\n".join(lines) + "\n")
-    return path
+        plan_district(mission, options=DistrictOptions(scheduler=f"tcp://127.0.0.1:{_free_port()}"))
 
 
 @pytest.mark.slow
 def test_district_command_writes_the_plan_and_reports_buildings_done(serial, tmp_path):
     _, plan = serial
     out = tmp_path / "out"
-    run = subprocess.run([sys.executable, "-m", "vcpp.cli", "district", str(_mission_file(tmp_path)), "-o", str(out),
+    run = subprocess.run([sys.executable, "-m", "vcpp.cli", "district", str(MISSION), "-o", str(out),
                           "--scheduler", "serial"], capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stderr[-2000:]
     n = plan.info["district"]["subproblems"]
@@ -166,8 +143,39 @@ def test_district_command_writes_the_plan_and_reports_buildings_done(serial, tmp
 
 def test_district_command_with_no_scheduler_there_is_one_line_and_exit_2(tmp_path):
     out = tmp_path / "out"
-    run = subprocess.run([sys.executable, "-m", "vcpp.cli", "district", str(_mission_file(tmp_path)), "-o", str(out),
+    run = subprocess.run([sys.executable, "-m", "vcpp.cli", "district", str(MISSION), "-o", str(out),
                           "--scheduler", f"tcp://127.0.0.1:{_free_port()}", "--quiet"],
                          capture_output=True, text=True, timeout=300)
     assert run.returncode == 2 and "no Dask scheduler answers there" in run.stderr
     assert len(run.stderr.strip().splitlines()) == 1 and not out.exists()
+
+
+@pytest.mark.slow
+def test_vcpp_plan_of_the_district_mission_runs_it_on_dask_and_gets_the_serial_plan(serial, tmp_path):
+    _, plan = serial
+    out = tmp_path / "out"
+    run = subprocess.run([sys.executable, "-m", "vcpp.cli", "plan", str(MISSION), "-o", str(out)],
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr[-2000:]
+    assert "subproblems" in run.stdout and "decompose" in run.stdout  # the district's stages ran
+    doc = json.loads((out / "plan.json").read_text())
+    assert doc["mission"]["district"] == {"workers": 2}
+    got = np.array([r["position_m"] for r in doc["viewpoints"]], float)
+    assert np.allclose(got, plan.viewpoints.positions_m, atol=1e-6)
+    assert doc["coverage"]["per_patch_count"] == plan.coverage.per_patch_count.tolist()
+
+
+@pytest.mark.parametrize("table, message", [
+    ("workers = 0", "district: workers: must be >= 1, got 0"),
+    ("reach_m = 5.0", "district.reach_m: 5 m is less than the camera's depth_max_m + the platform's clearance_m (33 m)"),
+    ("schedular = 'serial'", "unknown key 'schedular'"),
+])
+def test_a_bad_district_table_is_one_line_and_exit_2(tmp_path, capsys, table, message):
+    text = MISSION.read_text().replace("workers = 2 ", table + " ").replace(
+        "../../shared", str(ROOT.parent / "shared"))
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    assert main(["plan", str(path), "-o", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert message in err and len(err.strip().splitlines()) == 1, err
+    assert not (tmp_path / "out").exists()

@@ -33,6 +33,7 @@ SOURCES = {  # experiment -> raw record files (JSON lines or JSON), relative to 
     "viewplan": ["viewplan/optimum.jsonl"],
     "fig49": ["viewplan/fig_4_9_like.jsonl"],
     "connected": ["viewplan/table_5_2.jsonl"],
+    "connected_like": ["viewplan/table_5_2_like.jsonl"],
     "calib": ["calib/table_6_1_heldout.json"],
     "calib_payload": ["calib/table_6_1_payload_dominated.json"],
     "arm": ["arm/tables_7_8_fullik.json"],
@@ -234,6 +235,38 @@ def table_5_2() -> list[str]:
         "path when no neighbour adds coverage, where the thesis's Alg. 4 stops. " + sources_line("connected")]
 
 
+def table_5_2_like() -> list[str]:
+    """Table 5.2 with candidates in the whole range and the thesis's Alg. 4 as written (bench_table52.py)."""
+    runs = records("connected_like")
+    t = thesis("Table 5.2", "connected viewpoints")
+    names = {"u-block": ("Hamburg Hall", t[3:6]), "l-block": ("Nanyang House", t[6:9])}
+    body = []
+    for block, (name, counts) in names.items():
+        for gamma, t_n in zip((2, 3, 4), counts):
+            g = [r for r in runs if r["cell"] == f"{block} gamma {gamma}"]
+            cells = []
+            for solver in ("alg4", "connected-greedy", "connected-ilp", "ilp"):
+                got = [r["solvers"][solver] for r in g if solver in r["solvers"]]
+                met = sum(s["met"] for s in got)
+                cells.append(f"{fmt(mean([s['n'] for s in got]))} ({fmt(100 * mean([s['delta'] for s in got]))} %, "
+                             f"{met}/{len(got)} met)")
+            body.append([f"{name} / {block}", str(gamma), f"{t_n:g}", *cells])
+    depth = sorted({r["depth_max_m"] for r in runs})
+    alg4 = [r["solvers"]["alg4"] for r in runs if "alg4" in r["solvers"]]
+    stuck = [s for s in alg4 if not s["met"]]
+    reading = (f"Alg. 4 as written stops short of the requirement in {len(stuck)} of {len(alg4)} runs, when no "
+               f"neighbour of its selection adds coverage (at {fmt(100 * min(s['delta'] for s in stuck))}-"
+               f"{fmt(100 * max(s['delta'] for s in stuck))} % of the patches); the thesis reports no such case. "
+               if stuck else f"Alg. 4 as written meets the requirement in all {len(alg4)} runs. ")
+    return table(["thesis building / vcpp stand-in", "gamma", "thesis Alg. 4 n",
+                  "vcpp Alg. 4 as written: n (delta, runs meeting 99.5 %)", "vcpp connected-greedy (bridging)",
+                  "vcpp connected-ilp", "vcpp plain cover (ilp), not connected"], body) + [
+        "", f"Candidates up to {'/'.join(f'{d:g}' for d in depth)} m from the building (the camera's range), "
+        f"{mean([r['candidates'] for r in runs]):.0f} per instance, {len({r['seed'] for r in runs})} seeds; "
+        "`alg4`: random start, one start, no pruning, stops when no neighbour adds coverage. " + reading +
+        "What differs: the stand-in blocks as above. " + sources_line("connected_like")]
+
+
 # -- chapter 6: Table 6.1 -------------------------------------------------------------------------------
 
 CALIB_METHODS = (("base-tool", "Base-tool"), ("poe", "POE"), ("poe+gp-nopayload", "POE + GP"),
@@ -368,7 +401,8 @@ SECTIONS = (
     ("Table 3.4 (chapter 3, target object 2)", table_3_4),
     ("Fig. 4.9 and Fig. 4.10 (chapter 4)", fig_4_9_and_4_10),
     ("Chapter 4 runtime (sec. 4.3.1)", chapter4_runtime),
-    ("Table 5.2 (chapter 5, connected viewpoints)", table_5_2),
+    ("Table 5.2 (chapter 5, connected viewpoints, candidates within 20 m)", table_5_2),
+    ("Table 5.2 like for like (candidates in the whole range, Alg. 4 as written)", table_5_2_like),
     ("Table 6.1 (chapter 6, calibration, simulated)", table_6_1),
     ("Tables 7.2, 7.3 and 8.2-8.5 (chapters 7 and 8, cycle times)", arm_tables),
 )

@@ -1,6 +1,6 @@
-"""Checking a COLMAP model's files before pycolmap reads them: every count against the bytes
-or lines it claims, and every camera's parameters (known model, positive focal length,
-principal point inside the image).
+"""Checking a COLMAP binary model's files before pycolmap reads them: every count against the
+bytes it claims, and every camera's parameters (known model, positive focal length, principal
+point inside the image); the text layout is checked in colmap_text_files.
 
 pycolmap trusts the counts in a file: a 0-byte points3D.bin made it allocate past 16 GB, a
 truncated frames.bin looped forever, a truncated cameras.bin was read with fx = 0 (issue 18).
@@ -19,6 +19,7 @@ import pycolmap
 from vcpp.errors import InputFileError
 
 MAX_IMAGE_SIDE_PX = 1_000_000
+CAMERA_SENSOR = int(pycolmap.SensorType.CAMERA)
 
 
 def _camera_models() -> dict[int, tuple[str, int, tuple[int, ...], tuple[int, ...]]]:
@@ -44,6 +45,8 @@ class Counts:
     cameras: set[int] = field(default_factory=set)
     images: set[int] = field(default_factory=set)
     image_cameras: dict[int, int] = field(default_factory=dict)
+    framed_images: set[int] | None = None
+    """Images the frames file holds (None: the model has no rigs/frames, COLMAP 3.8's layout)."""
 
 
 def check_camera(where: str, model_id: int, width: int, height: int, params) -> None:
@@ -76,11 +79,12 @@ def check_binary(folder: Path) -> Counts:
         raise InputFileError(f"{folder}: rigs.bin and frames.bin come together (one is missing)")
     if rigs.is_file():
         _walk(rigs, _rig, 8)
-        _walk(frames, _frame, 68)
+        counts.framed_images = set()
+        _walk(frames, lambda r: _frame(r, counts.framed_images), 68)
     _walk(folder / "cameras.bin", lambda r: counts.cameras.add(_camera(r)), 48)
     _walk(folder / "images.bin", lambda r: _image(r, counts), 73)
     _walk(folder / "points3D.bin", _point, 51)
-    _cross_check(folder / "images.bin", counts)
+    cross_check(folder / "images.bin", counts)
     return counts
 
 
@@ -139,7 +143,7 @@ def _camera(r: _Reader) -> int:
 
 def _image(r: _Reader, counts: Counts) -> None:
     image_id, *pose, camera_id = r.take("<I7dI")
-    _check_pose(r.path, f"image {image_id}", pose)
+    check_pose(r.path, f"image {image_id}", pose)
     r.name()
     (points2d,) = r.take("<Q")
     r.skip(points2d, 24)
@@ -166,88 +170,30 @@ def _rig(r: _Reader) -> None:
             r.skip(7, 8)
 
 
-def _frame(r: _Reader) -> None:
+def _frame(r: _Reader, framed_images: set[int]) -> None:
     frame_id, _, *pose = r.take("<II7d")
-    _check_pose(r.path, f"frame {frame_id}", pose)
+    check_pose(r.path, f"frame {frame_id}", pose)
     (data_ids,) = r.take("<I")
-    r.skip(data_ids, 16)
+    for _ in range(data_ids):
+        sensor_type, _, data_id = r.take("<iIQ")
+        if sensor_type == CAMERA_SENSOR:
+            framed_images.add(data_id)
 
 
-def _check_pose(path: Path, what: str, pose) -> None:
+def check_pose(path: Path, what: str, pose) -> None:
     if not all(math.isfinite(v) for v in pose) or sum(q * q for q in pose[:4]) < 1e-12:
         raise InputFileError(f"{path}: {what} has an invalid pose (quaternion {list(pose[:4])})")
 
 
-def _cross_check(images_path: Path, counts: Counts) -> None:
+def cross_check(images_path: Path, counts: Counts) -> None:
+    """Every image's camera is defined; with frames, every image is in a frame (pycolmap 4
+    stops on an image without one)."""
     for image_id, camera_id in counts.image_cameras.items():
         if camera_id not in counts.cameras:
             raise InputFileError(f"{images_path}: image {image_id} uses camera {camera_id}, "
                                  f"which cameras.* does not define")
-
-
-def check_text(folder: Path) -> Counts:
-    """cameras.txt, images.txt (two lines per image), points3D.txt: token counts and cameras."""
-    counts = Counts()
-    for lineno, tokens in _lines(folder / "cameras.txt"):
-        where = f"{folder / 'cameras.txt'}: line {lineno}"
-        if len(tokens) < 4 or tokens[1] not in MODEL_IDS:
-            raise InputFileError(f"{where}: expected CAMERA_ID MODEL WIDTH HEIGHT PARAMS, got "
-                                 f"{' '.join(tokens[:6])}")
-        camera_id, width, height, *params = _numbers(where, [tokens[0], *tokens[2:]])
-        check_camera(where, MODEL_IDS[tokens[1]], int(width), int(height), params)
-        counts.cameras.add(int(camera_id))
-    images = folder / "images.txt"
-    for (lineno, head), points in _image_lines(images):
-        where = f"{images}: line {lineno}"
-        if len(head) < 10:
-            raise InputFileError(f"{where}: expected IMAGE_ID QW QX QY QZ TX TY TZ CAMERA_ID NAME")
-        image_id, *pose, camera_id = _numbers(where, head[:9])
-        _check_pose(images, f"image {int(image_id)}", pose)
-        if len(points) % 3:
-            raise InputFileError(f"{images}: line {lineno + 1}: points need X Y POINT3D_ID triples")
-        counts.images.add(int(image_id))
-        counts.image_cameras[int(image_id)] = int(camera_id)
-    for lineno, tokens in _lines(folder / "points3D.txt"):
-        if len(tokens) < 8 or (len(tokens) - 8) % 2:
-            raise InputFileError(f"{folder / 'points3D.txt'}: line {lineno}: expected POINT3D_ID "
-                                 f"X Y Z R G B ERROR and (IMAGE_ID, POINT2D_IDX) pairs")
-        _numbers(f"{folder / 'points3D.txt'}: line {lineno}", tokens[:8])
-    _cross_check(images, counts)
-    return counts
-
-
-def _text(path: Path) -> list[str]:
-    try:
-        return path.read_text(encoding="utf-8").splitlines()
-    except UnicodeDecodeError:
-        raise InputFileError(f"{path}: not UTF-8 text") from None
-
-
-def _lines(path: Path):
-    """(line number, tokens) of the data lines (COLMAP skips blank and '#' lines)."""
-    for lineno, line in enumerate(_text(path), start=1):
-        if line.strip() and not line.lstrip().startswith("#"):
-            yield lineno, line.split()
-
-
-def _image_lines(path: Path):
-    """((line number, header tokens), point tokens) per image: as COLMAP reads images.txt, the
-    line after a header holds its points, even when blank."""
-    lines = _text(path)
-    k = 0
-    while k < len(lines):
-        if lines[k].strip() and not lines[k].lstrip().startswith("#"):
-            yield (k + 1, lines[k].split()), (lines[k + 1].split() if k + 1 < len(lines) else [])
-            k += 2
-        else:
-            k += 1
-
-
-def _numbers(where: str, tokens: list[str]) -> list[float]:
-    try:
-        values = [float(t) for t in tokens]
-    except ValueError:
-        raise InputFileError(f"{where}: not a number in {' '.join(tokens)}") from None
-    if not all(math.isfinite(v) for v in values):
-        raise InputFileError(f"{where}: non-finite number in {' '.join(tokens)}")
-    return values
+    if counts.framed_images is not None:
+        unframed = counts.images - counts.framed_images
+        if unframed:
+            raise InputFileError(f"{images_path.with_stem('frames')}: {len(unframed)} images are "
+                                 f"in no frame (e.g. image {min(unframed)}; truncated?)")

@@ -14,7 +14,8 @@ import numpy as np
 import pycolmap
 
 from vcpp.errors import InputFileError
-from vcpp_recon.colmap_files import check_binary, check_camera, check_text
+from vcpp_recon.colmap_files import check_binary, check_camera
+from vcpp_recon.colmap_text_files import check_text
 from vcpp_recon.colmap_read_child import model_arrays
 
 CHILD = Path(__file__).with_name("colmap_read_child.py")
@@ -96,7 +97,7 @@ def read_models(path: Path) -> list[SparseModel]:
 
 def read_model(path: Path) -> SparseModel:
     """A COLMAP model from a folder of cameras/images/points3D as .txt or .bin: its files are
-    checked first (colmap_files), then pycolmap reads it in a child process bounded in time
+    checked first (colmap_files, colmap_text_files), then pycolmap reads it in a child process bounded in time
     and memory. Any problem is an InputFileError naming the file."""
     model_dir = find_model_dir(path)
     fmt = _format(model_dir)
@@ -138,8 +139,11 @@ def _bounded_read(model_dir: Path, fmt: str, out: Path, size_bytes: int) -> None
     if done.returncode != 0:
         said = [line for line in done.stderr.strip().splitlines() if line.strip()]
         last = said[-1] if said else f"exit {done.returncode}"
-        if "MemoryError" in done.stderr or "bad_alloc" in done.stderr or done.returncode < 0:
+        if "MemoryError" in done.stderr or "bad_alloc" in done.stderr:
             last = f"needs over {memory / 2**30:.1f} GB to read ({last})"
+        elif done.returncode < 0:
+            last = (f"pycolmap stopped on signal {-done.returncode}: a corrupt file, or over "
+                    f"{memory / 2**30:.1f} GB needed")
         raise InputFileError(f"{model_dir}: unreadable COLMAP model ({last.removeprefix('error: ')})")
 
 

@@ -100,3 +100,56 @@ def test_reading_is_bounded_in_memory(model_dir, monkeypatch):
     monkeypatch.setattr(colmap_model, "READ_MEMORY_BYTES", 64 << 20)  # below a bare pycolmap import
     with pytest.raises(InputFileError, match="m: unreadable COLMAP model"):
         read_models(model_dir)
+
+
+@pytest.fixture
+def text_dir(model_dir, tmp_path) -> Path:
+    """The binary model rewritten by pycolmap as text (with rigs.txt and frames.txt)."""
+    rec = pycolmap.Reconstruction()
+    rec.read_binary(model_dir)
+    (tmp_path / "t").mkdir()
+    rec.write_text(tmp_path / "t")
+    return tmp_path / "t"
+
+
+def edit(path: Path, change) -> None:
+    path.write_text("\n".join(change(path.read_text().splitlines())) + "\n")
+
+
+def test_the_text_model_reads_back_as_the_binary_one(model_dir, text_dir):
+    assert {p.name for p in text_dir.iterdir()} == {"cameras.txt", "images.txt", "points3D.txt",
+                                                    "rigs.txt", "frames.txt"}
+    (binary,), (text,) = read_models(model_dir), read_models(text_dir)
+    assert binary.names == text.names and np.allclose(binary.centres_m, text.centres_m)
+    assert np.allclose(binary.points_m, text.points_m)
+
+
+@pytest.mark.parametrize("name, change, message", [
+    ("images.txt", lambda lines: lines[:-2], r"images.txt: declares 8 images, holds 7 \(truncated\?\)"),
+    ("points3D.txt", lambda lines: lines[:-1], r"points3D.txt: declares \d+ points, holds \d+"),
+    ("cameras.txt", lambda lines: lines + ["2" + lines[-1][1:]], "cameras.txt: declares 1 cameras, holds 2"),
+    ("cameras.txt", lambda lines: [l for l in lines if not l.startswith("# Number")] + lines[-1:],
+     r"cameras.txt: line \d+: camera id 1 is defined twice"),
+    ("cameras.txt", lambda lines: lines[:-1] + [lines[-1].replace(" 400 300 ", " 0 300 ")],
+     r"cameras.txt: line \d+: image size 0 x 300 px is not plausible"),
+    ("points3D.txt", lambda lines: lines[:-1] + [lines[-1] + " 8 99999"],
+     r"points3D.txt: line \d+: point \d+ is seen as keypoint 99999 of image 8"),
+    ("points3D.txt", lambda lines: lines[:2] + lines[4:], "images.txt: keypoints refer to 1 3-D points"),
+    ("frames.txt", lambda lines: lines[:-1], "frames.txt: declares 8 frames, holds 7"),
+    ("frames.txt", lambda lines: [l for l in lines if not l.startswith("# Number")][:-1],
+     r"frames.txt: 1 images are in no frame \(e.g. image 8"),
+    ("rigs.txt", lambda lines: lines[:-1] + [lines[-1] + " CAMERA 2"], r"rigs.txt: line \d+: expected RIG_ID"),
+    ("images.txt", lambda lines: lines[:4] + [lines[4].replace(" 1 vp", " 7 vp")] + lines[5:],
+     "images.txt: image 1 uses camera 7"),
+])
+def test_a_damaged_text_model_is_refused_naming_the_file_and_the_problem(text_dir, name, change, message):
+    edit(text_dir / name, change)
+    with pytest.raises(InputFileError, match=message):
+        read_models(text_dir)
+
+
+def test_a_text_file_cut_mid_line_is_refused(text_dir):
+    path = text_dir / "cameras.txt"
+    path.write_bytes(path.read_bytes()[:-5])  # "... 200 150\n" -> "... 200 1": a camera read wrong
+    with pytest.raises(InputFileError, match="cameras.txt: ends mid-line"):
+        read_models(text_dir)

@@ -510,7 +510,7 @@ def decoder_speed(generations: int = 6) -> str:
     decoded per generation, Lamarckian polish of 32 included) on a 3,000 x 2,500 visibility-like
     instance (gamma 2, delta 0.99), from the engine's per-generation callback."""
     from vcpp_algorithms.rkga import minimise
-    from vcpp_viewplan.cover import CoverTarget, as_csr, greedy
+    from vcpp_algorithms.multicover import CoverTarget, as_csr, greedy
     from vcpp_algorithms.rkga import keys_for_order
     import vcpp_viewplan.rkga_solver as R
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import ClassVar
 
 import numpy as np
@@ -11,7 +11,7 @@ from vcpp.model.plan import Coverage
 from vcpp.options import Options
 from vcpp.stages import CoverProblem, Selection, StageBase, StageContext
 
-from vcpp_cover.multicover import drop_redundant, greedy_multicover
+from vcpp_algorithms.multicover import CoverTarget, as_csr, greedy, prune
 
 
 class GreedySolver(StageBase):
@@ -29,12 +29,13 @@ class GreedySolver(StageBase):
 
     def solve(self, problem: CoverProblem, ctx: StageContext) -> Selection:
         req = problem.requirement
-        vis = problem.visibility
-        needed = req.patches_needed(vis.shape[1])
-        picks = greedy_multicover(vis, req.multiplicity, needed)
+        vis = as_csr(problem.visibility)
+        target = CoverTarget.of(vis, req)
+        picks = greedy(vis, target, stop_when_stuck=True)
         greedy_count = len(picks)
-        if self.options.drop_redundant:
-            picks = drop_redundant(vis, picks, req.multiplicity, needed)
+        if self.options.drop_redundant:  # against the whole requirement: nothing goes when it is unreachable
+            whole = replace(target, needed=req.patches_needed(vis.shape[1]))
+            picks = prune(vis, picks, whole, order="least-critical")
         chosen = np.array(picks, dtype=int)
         cov = Coverage.of(vis, chosen, req)
         return Selection(

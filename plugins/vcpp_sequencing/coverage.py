@@ -8,29 +8,29 @@ import scipy.sparse as sp
 from vcpp.errors import StageError
 from vcpp.model.requirement import Requirement
 
+from vcpp_algorithms.multicover import CoverTarget, as_csr
 
-class Coverage:
-    """visibility : (n, m) bool csr, candidates x patches; a patch is *satisfied* when at least
-    ``gamma`` chosen candidates see it; the requirement holds when ``needed`` patches are.
-    When fewer than ``required`` patches can be satisfied at all (``feasible`` False), ``needed``
-    is lowered to all those that can: the solvers then return their best effort as "infeasible"."""
+
+class PackedCover:
+    """The multi-cover target (``vcpp_algorithms.multicover.CoverTarget``: a patch is
+    *satisfied* when at least ``gamma`` chosen candidates see it; the requirement holds when
+    ``needed`` patches are) with the rows bit-packed for the sequencing GAs' batch prefix decoder.
+
+    visibility : (n, m) bool csr, candidates x patches. When fewer than ``required`` patches can
+    be satisfied at all (``feasible`` False), ``needed`` is lowered to all those that can: the
+    solvers then return their best effort as "infeasible"."""
 
     def __init__(self, visibility: sp.csr_matrix, requirement: Requirement):
-        self.csr = sp.csr_matrix(visibility, dtype=bool)
-        self.csr.sum_duplicates()
+        self.csr = as_csr(visibility)
         self.n, self.m = self.csr.shape
-        self.gamma = int(requirement.multiplicity)
-        self.needed = requirement.patches_needed(self.m)
-        self.degree = np.diff(self.csr.tocsc().indptr)
-        coverable = self.degree >= self.gamma
-        self.required = self.needed
-        self.feasible = int(coverable.sum()) >= self.needed
-        if not self.feasible:  # best effort, as the greedy cover does: every coverable patch
-            self.needed = int(coverable.sum())
+        target = CoverTarget.of(self.csr, requirement)
+        self.gamma, self.needed, self.feasible = target.gamma, target.needed, not target.capped
+        self.required = requirement.patches_needed(self.m)
+        self.coverable = target.seeable
         if self.needed == 0:
             raise StageError(f"no patch is seen by >= {self.gamma} of the candidates the platform can reach")
         # bit-packed rows (uint64 words over the coverable patches) for the prefix decoder
-        dense = self.csr[:, np.flatnonzero(coverable)].toarray()
+        dense = self.csr[:, np.flatnonzero(self.coverable)].toarray()
         pad = (-dense.shape[1]) % 64
         dense = np.pad(dense, ((0, 0), (0, pad)))
         self._bits = np.packbits(dense, axis=1, bitorder="little").view(np.uint64)

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vcpp.stages.travel import HOME
-from vcpp_sequencing.coverage import Coverage
+from vcpp_sequencing.coverage import PackedCover
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -49,7 +49,7 @@ def ranks_of(order: np.ndarray) -> np.ndarray:
     return ranks
 
 
-def decode_sctsp(keys: np.ndarray, coverage: Coverage, node_of: np.ndarray, matrix: np.ndarray,
+def decode_sctsp(keys: np.ndarray, coverage: PackedCover, node_of: np.ndarray, matrix: np.ndarray,
                  inspection_s: float) -> Decoded:
     """Alg. 5: sort the keys, take viewpoints in that order until the requirement holds; cost =
     omega_0 * n_x + travel home -> x_1 -> ... -> x_n -> home. ``node_of`` (n,) fixes the node
@@ -60,7 +60,7 @@ def decode_sctsp(keys: np.ndarray, coverage: Coverage, node_of: np.ndarray, matr
     return Decoded(costs=prefix_costs(matrix, nodes, k, inspection_s), order=order, nodes=nodes, k=k)
 
 
-def decode_scgtsp(keys: np.ndarray, coverage: Coverage, members: np.ndarray, sizes: np.ndarray,
+def decode_scgtsp(keys: np.ndarray, coverage: PackedCover, members: np.ndarray, sizes: np.ndarray,
                   matrix: np.ndarray, inspection_s: float) -> Decoded:
     """Alg. 6 with Snyder & Daskin keys in [1, l + 1): the fractional parts order the clusters,
     the integer part picks the member (scaled when a cluster has fewer than l members).
@@ -86,7 +86,7 @@ def decode_permutation(keys: np.ndarray, nodes_fixed: np.ndarray, matrix: np.nda
     return Decoded(costs=prefix_costs(matrix, nodes, k, inspection_s), order=order, nodes=nodes, k=k)
 
 
-def decode_scp(keys: np.ndarray, coverage: Coverage) -> tuple[np.ndarray, np.ndarray]:
+def decode_scp(keys: np.ndarray, coverage: PackedCover) -> tuple[np.ndarray, np.ndarray]:
     """GA-SCP (thesis ch. 4): sorted keys, viewpoints added until the requirement holds; cost =
     the number of viewpoints. Returns (costs, order)."""
     order = np.argsort(keys, axis=1, kind="stable")

@@ -12,7 +12,7 @@ from vcpp.errors import StageError
 from vcpp.stages.solver import CoverProblem, Selection, Status
 from vcpp.stages.travel import cluster_nodes
 from vcpp_sequencing.costs import LazyCosts
-from vcpp_sequencing.coverage import Coverage
+from vcpp_sequencing.coverage import PackedCover
 
 
 @dataclass(eq=False)
@@ -21,7 +21,7 @@ class Instance:
     members : (n, l) node table per candidate (padded with the first member); sizes : (n,) int
     (0 for a candidate no node realises)."""
 
-    coverage: Coverage
+    coverage: PackedCover
     costs: LazyCosts
     members: np.ndarray
     sizes: np.ndarray
@@ -66,7 +66,7 @@ def build_instance(problem: CoverProblem, solver: str, cost_mode: str = "lazy") 
     for c, g in groups.items():
         members[c] = np.resize(g, width)
     reachable = sp.diags((sizes > 0).astype(np.int8), dtype=np.int8)
-    coverage = Coverage(sp.csr_matrix(reachable @ problem.visibility.astype(np.int8)) > 0, problem.requirement)
+    coverage = PackedCover(sp.csr_matrix(reachable @ problem.visibility.astype(np.int8)) > 0, problem.requirement)
     return Instance(coverage=coverage, costs=LazyCosts(travel, cost_mode), members=members,
                     sizes=sizes, inspection_s=float(travel.inspection_s))
 
@@ -84,7 +84,7 @@ def selection(inst: Instance, candidates: np.ndarray, nodes: np.ndarray, *, stat
         status = "infeasible"
     details = {"travel_s": travel_s, "inspection_s": inspection_s, "n_viewpoints": int(len(nodes)),
                "exact_legs_queried": int(inst.costs.exact_queries),
-               "patches_needed": inst.coverage.required, "patches_coverable": int(np.count_nonzero(inst.coverage.degree >= inst.coverage.gamma)),
+               "patches_needed": inst.coverage.required, "patches_coverable": int(np.count_nonzero(inst.coverage.coverable)),
                **(info or {})}
     return Selection(chosen=candidates, status=status, ordered=True, nodes=nodes,
                      objective=inspection_s + travel_s, info=details)

@@ -14,7 +14,7 @@ from vcpp.stages.base import StageBase, StageContext
 from vcpp.stages.solver import CoverProblem, Selection
 
 from vcpp_viewplan.adjacency import adjacency, components, is_connected
-from vcpp_viewplan.cover import CoverState, CoverTarget, as_csr, prune
+from vcpp_algorithms.multicover import CoverState, CoverTarget, as_csr, prune
 
 
 @dataclass(frozen=True, kw_only=True)

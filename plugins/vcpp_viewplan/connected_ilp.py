@@ -14,7 +14,7 @@ from vcpp.stages.solver import CoverProblem, Selection
 
 from vcpp_viewplan.adjacency import adjacency, components
 from vcpp_viewplan.connected_greedy import ConnectedGreedySolver, ConnectivityOptions
-from vcpp_viewplan.cover import CoverTarget, as_csr
+from vcpp_algorithms.multicover import CoverTarget, as_csr
 from vcpp_viewplan.highs_cover import cover_model, run_mip
 
 

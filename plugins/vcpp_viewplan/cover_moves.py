@@ -7,7 +7,7 @@ import itertools
 import numpy as np
 import scipy.sparse as sp
 
-from vcpp_viewplan.cover import CoverTarget, counts
+from vcpp_algorithms.multicover import CoverTarget, counts
 
 
 class CoverMoves:

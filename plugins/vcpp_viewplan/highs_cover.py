@@ -14,7 +14,7 @@ import scipy.sparse as sp
 
 from vcpp.progress import current
 
-from vcpp_viewplan.cover import CoverTarget
+from vcpp_algorithms.multicover import CoverTarget
 
 GRACE_S = 2.0
 """Extra wall time HiGHS gets to stop after an interrupt before its thread is abandoned."""

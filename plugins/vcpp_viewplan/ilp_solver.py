@@ -12,7 +12,7 @@ from vcpp.options import Options
 from vcpp.stages.base import StageBase, StageContext
 from vcpp.stages.solver import CoverProblem, Selection
 
-from vcpp_viewplan.cover import CoverTarget, as_csr, prune
+from vcpp_algorithms.multicover import CoverTarget, as_csr, prune
 from vcpp_viewplan import row_generation
 from vcpp_viewplan.highs_cover import MipOutcome, cover_model, run_mip
 from vcpp_viewplan.lp_round import lp_round

@@ -14,7 +14,7 @@ from vcpp.options import Options
 from vcpp.stages.base import StageBase, StageContext
 from vcpp.stages.solver import CoverProblem, Selection
 
-from vcpp_viewplan.cover import CoverState, CoverTarget, as_csr
+from vcpp_algorithms.multicover import CoverState, CoverTarget, as_csr
 from vcpp_viewplan import row_generation
 from vcpp_viewplan.cover_moves import CoverMoves
 from vcpp_viewplan.highs_cover import cover_model, lp_relaxation, run_mip

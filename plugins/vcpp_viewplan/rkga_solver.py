@@ -13,7 +13,7 @@ from vcpp.stages.base import StageBase, StageContext
 from vcpp.stages.solver import CoverProblem, Selection
 
 from vcpp_algorithms.rkga import GaParameters, RkgaConfig, keys_for_order, minimise
-from vcpp_viewplan.cover import CoverTarget, as_csr, prune
+from vcpp_algorithms.multicover import CoverTarget, as_csr, prune
 from vcpp_viewplan.decoder import decode_order, prefix_lengths, sorted_prefix
 from vcpp_viewplan.warm import greedy_start
 

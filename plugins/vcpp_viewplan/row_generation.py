@@ -16,7 +16,7 @@ from typing import Callable
 import numpy as np
 import scipy.sparse as sp
 
-from vcpp_viewplan.cover import CoverTarget
+from vcpp_algorithms.multicover import CoverTarget
 
 FIRST_ROWS = 300
 """Patches in the first model: those the fewest candidates see."""

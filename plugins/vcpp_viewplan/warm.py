@@ -8,7 +8,7 @@ from vcpp.errors import StageError, UnknownStageError
 from vcpp.stages.base import StageContext
 from vcpp.stages.solver import CoverProblem
 
-from vcpp_viewplan.cover import CoverTarget, as_csr, greedy
+from vcpp_algorithms.multicover import CoverTarget, as_csr, greedy
 
 
 def greedy_start(problem: CoverProblem, ctx: StageContext, target: CoverTarget) -> tuple[np.ndarray, str]:

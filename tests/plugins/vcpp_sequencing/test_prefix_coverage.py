@@ -8,7 +8,7 @@ import scipy.sparse as sp
 
 from vcpp.errors import StageError
 from vcpp.model.requirement import Requirement
-from vcpp_sequencing.coverage import Coverage
+from vcpp_sequencing.coverage import PackedCover
 
 
 def naive_prefix(dense, order, gamma, needed):
@@ -25,7 +25,7 @@ def test_prefix_lengths_match_a_loop(gamma, ratio):
     rng = np.random.default_rng(gamma)
     dense = rng.random((70, 130)) < 0.12
     dense[:gamma, :] = True  # every patch coverable
-    cov = Coverage(sp.csr_matrix(dense), Requirement(multiplicity=gamma, ratio=ratio))
+    cov = PackedCover(sp.csr_matrix(dense), Requirement(multiplicity=gamma, ratio=ratio))
     orders = np.array([rng.permutation(70) for _ in range(40)])
     got = cov.prefix_lengths(orders)
     want = [naive_prefix(dense.astype(int), o, gamma, cov.needed) for o in orders]
@@ -36,14 +36,14 @@ def test_prefix_lengths_match_a_loop(gamma, ratio):
 
 def test_more_than_64_patches_per_word_boundary():
     dense = np.eye(130, dtype=bool)  # patch j seen only by candidate j
-    cov = Coverage(sp.csr_matrix(dense), Requirement())
+    cov = PackedCover(sp.csr_matrix(dense), Requirement())
     order = np.arange(130)[None, ::-1]
     assert cov.prefix_lengths(order).tolist() == [130]
 
 
 def test_redundancy_counts_patches_that_would_be_lost():
     dense = np.array([[1, 1, 0], [0, 1, 1], [0, 0, 1]], bool)
-    cov = Coverage(sp.csr_matrix(dense), Requirement())
+    cov = PackedCover(sp.csr_matrix(dense), Requirement())
     assert cov.redundancy(np.array([0, 1, 2])).tolist() == [1, 0, 0]
 
 
@@ -51,8 +51,8 @@ def test_uncoverable_requirement_lowers_to_best_effort():
     dense = np.zeros((3, 10), bool)
     dense[0, :4] = True
     dense[1, 3:6] = True
-    cov = Coverage(sp.csr_matrix(dense), Requirement(ratio=0.9))
+    cov = PackedCover(sp.csr_matrix(dense), Requirement(ratio=0.9))
     assert not cov.feasible and cov.required == 9 and cov.needed == 6
     assert cov.prefix_lengths(np.array([[2, 0, 1], [0, 1, 2]])).tolist() == [3, 2]
     with pytest.raises(StageError, match="no patch is seen"):
-        Coverage(sp.csr_matrix(np.zeros((3, 10), bool)), Requirement())
+        PackedCover(sp.csr_matrix(np.zeros((3, 10), bool)), Requirement())

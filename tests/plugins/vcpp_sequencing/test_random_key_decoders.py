@@ -7,11 +7,11 @@ import scipy.sparse as sp
 
 from vcpp.model.requirement import Requirement
 from vcpp_sequencing import decoders
-from vcpp_sequencing.coverage import Coverage
+from vcpp_sequencing.coverage import PackedCover
 
 
 def everything_needed(n):
-    return Coverage(sp.csr_matrix(np.eye(n, dtype=bool)), Requirement())
+    return PackedCover(sp.csr_matrix(np.eye(n, dtype=bool)), Requirement())
 
 
 def test_sctsp_example_from_chapter_7():

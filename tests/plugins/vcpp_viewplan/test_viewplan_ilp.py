@@ -69,7 +69,7 @@ def test_warm_start_never_hides_the_true_optimum(small, kit):
     the solver must still end at the optimum a cold solve proves."""
     import highspy
 
-    from vcpp_viewplan.cover import CoverTarget, as_csr
+    from vcpp_algorithms.multicover import CoverTarget, as_csr
     from vcpp_viewplan.highs_cover import cover_model
 
     vis = as_csr(small.visibility)

@@ -6,7 +6,7 @@ import pytest
 from vcpp.model.plan import Coverage
 from vcpp.model.requirement import Requirement
 
-from vcpp_viewplan.cover import CoverTarget, as_csr
+from vcpp_algorithms.multicover import CoverTarget, as_csr
 from vcpp_viewplan.cover_moves import CoverMoves
 from vcpp_viewplan.lp_round import LpRoundSolver
 

@@ -7,7 +7,7 @@ import scipy.sparse as sp
 from vcpp.model.plan import Coverage
 from vcpp.model.requirement import Requirement
 
-from vcpp_viewplan.cover import CoverTarget, as_csr
+from vcpp_algorithms.multicover import CoverTarget, as_csr
 from vcpp_viewplan.decoder import decode_order, prefix_lengths, sorted_prefix
 from vcpp_viewplan.rkga_solver import RkgaSolver
 

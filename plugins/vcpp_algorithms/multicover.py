@@ -1,14 +1,17 @@
-"""Multi-cover bookkeeping shared by the solvers: what must be covered, feasibility, pruning, greedy."""
+"""Multi-cover on a visibility matrix, one home for every solver: the target, counts, greedy, pruning."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 import scipy.sparse as sp
 
 from vcpp.errors import StageError
 from vcpp.model.requirement import Requirement
+
+PruneOrder = Literal["last-added", "least-critical"]
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -61,26 +64,36 @@ def counts(visibility: sp.csr_matrix, chosen: np.ndarray) -> np.ndarray:
 
 
 def prune(visibility: sp.csr_matrix, chosen: np.ndarray, target: CoverTarget,
-          keep: "callable | None" = None) -> np.ndarray:
-    """Drop viewpoints the requirement does not need, last-added first.
+          keep: "callable | None" = None, *, order: PruneOrder = "last-added") -> np.ndarray:
+    """Drop viewpoints the requirement does not need; the survivors keep their order.
 
+    ``order`` is which are tried first: "last-added", or "least-critical" (fewest patches
+    depending on them, counted before any removal; ties in ``chosen`` order).
     ``keep(rest) -> bool`` may veto a removal (e.g. to keep the selection connected).
     """
     chosen = [int(c) for c in chosen]
     count = counts(visibility, chosen)
     covered = int((count >= target.gamma).sum())
-    for c in list(reversed(chosen)):
-        row = visibility.indices[visibility.indptr[c]:visibility.indptr[c + 1]]
-        lost = int(np.sum(count[row] == target.gamma))
-        if covered - lost < target.needed:
+
+    def lost(c: int) -> int:
+        return int(np.sum(count[_row(visibility, c)] == target.gamma))
+
+    tries = list(reversed(chosen)) if order == "last-added" else sorted(chosen, key=lost)
+    for c in tries:
+        loss = lost(c)
+        if covered - loss < target.needed:
             continue
         rest = [x for x in chosen if x != c]
         if keep is not None and not keep(np.array(rest, int)):
             continue
         chosen = rest
-        count[row] -= 1
-        covered -= lost
+        count[_row(visibility, c)] -= 1
+        covered -= loss
     return np.array(chosen, int)
+
+
+def _row(visibility: sp.csr_matrix, c: int) -> np.ndarray:
+    return visibility.indices[visibility.indptr[c]:visibility.indptr[c + 1]]
 
 
 class CoverState:

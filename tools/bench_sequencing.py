@@ -175,7 +175,7 @@ def tour_1000(plugins) -> dict:
     """Time to plan a 1,000-viewpoint tour with LKH-3 on the multirotor's travel model."""
     from vcpp.stages import StageContext
     from vcpp_sequencing.costs import LazyCosts
-    from vcpp_sequencing.lkh import tsp_order
+    from vcpp_algorithms.lkh import tsp_order
 
     mission, stages, scene, cands, vis, ctx = uav_problem(
         MISSIONS[0], 1, plugins, {"patches": {"target_patches": 1800}})

@@ -1,9 +1,11 @@
-"""Ordering an unordered selection: nearest neighbour + 2-opt on clusters, then the best node per cluster."""
+"""Ordering an unordered selection: an LKH tour over the clusters, then the best node per cluster."""
 from __future__ import annotations
 
 import numpy as np
 
 from vcpp.stages.travel import HOME, cluster_nodes
+
+from vcpp_algorithms.lkh import tsp_order
 
 
 def order_and_pick(travel, chosen: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -15,7 +17,7 @@ def order_and_pick(travel, chosen: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     if not len(chosen):
         return chosen, np.zeros(0, int)
     cost = _cluster_costs(travel, groups)
-    tour = _two_opt(cost, _nearest_neighbour(cost))
+    tour = tsp_order(cost, max_trials=100)  # exact up to 7 clusters; see vcpp_algorithms.tour
     ordered = [groups[i] for i in tour]
     return chosen[tour], pick_nodes(travel, ordered)
 
@@ -52,30 +54,3 @@ def _cluster_costs(travel, groups: list[np.ndarray]) -> np.ndarray:
             a, b = np.meshgrid(members[i], members[j], indexing="ij")
             cost[i, j] = cost[j, i] = float(travel.lower_bound_s(a, b).min())
     return cost
-
-
-def _nearest_neighbour(cost: np.ndarray) -> list[int]:
-    k = len(cost) - 1
-    left, tour, here = set(range(k)), [], k
-    while left:
-        nxt = min(left, key=lambda j: cost[here, j])
-        tour.append(nxt)
-        left.remove(nxt)
-        here = nxt
-    return tour
-
-
-def _two_opt(cost: np.ndarray, tour: list[int]) -> list[int]:
-    home = len(cost) - 1
-    path = [home] + tour + [home]
-    improved = True
-    while improved:
-        improved = False
-        for i in range(1, len(path) - 2):
-            for j in range(i + 1, len(path) - 1):
-                delta = (cost[path[i - 1], path[j]] + cost[path[i], path[j + 1]]
-                         - cost[path[i - 1], path[i]] - cost[path[j], path[j + 1]])
-                if delta < -1e-12:
-                    path[i:j + 1] = path[i:j + 1][::-1]
-                    improved = True
-    return path[1:-1]

@@ -16,9 +16,9 @@ from vcpp.model.scene import Scene
 from vcpp.model.viewpoints import Viewpoints
 from vcpp.stages import HOME, Leg, Route, Selection, StageContext
 
+from vcpp_algorithms.tour import nearest_neighbour_2opt
 from vcpp_multirotor.options import MultirotorOptions
 from vcpp_multirotor.platform import MultirotorPlatform, _leg
-from vcpp_multirotor.tour import nearest_neighbour_2opt
 
 Point3 = tuple[float, float, float]
 

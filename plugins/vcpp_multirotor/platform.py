@@ -10,10 +10,10 @@ from vcpp.model.scene import Scene
 from vcpp.model.viewpoints import Viewpoints
 from vcpp.stages import HOME, Leg, Route, Selection, StageBase, StageContext
 
+from vcpp_algorithms.tour import nearest_neighbour_2opt
 from vcpp_multirotor.airspace import Airspace
 from vcpp_multirotor.battery import split_sorties, usable_s
 from vcpp_multirotor.options import MultirotorOptions
-from vcpp_multirotor.tour import nearest_neighbour_2opt
 from vcpp_multirotor.travel import MultirotorTravel
 
 UP = np.array([0.0, 0.0, 1.0])

@@ -14,9 +14,9 @@ from typing import Callable
 import numpy as np
 
 from vcpp_algorithms.rkga import RkgaConfig, keys_for_order, minimise
+from vcpp_algorithms.lkh import best_members, tsp_order
 from vcpp_sequencing import decoders
 from vcpp_sequencing.instance import Instance
-from vcpp_sequencing.lkh import best_members, tsp_order
 from vcpp_sequencing.swap import swap_improve
 
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from vcpp_algorithms.lkh import best_members, gtsp_tour, tsp_order
 from vcpp_sequencing.instance import Instance
-from vcpp_sequencing.lkh import best_members, gtsp_tour, tsp_order
 from vcpp_sequencing.settings import LkhOptions
 
 GTSP_MAX_NODES = 1500

@@ -1,4 +1,13 @@
-"""A simple closed tour from home: nearest neighbour, then 2-opt on the full cost matrix."""
+"""A quick closed tour from home: nearest neighbour, then 2-opt on the full cost matrix.
+
+Kept beside the LKH wrapper (``vcpp_algorithms.lkh.tsp_order``) for the multirotor's route of an
+unordered selection, so that the shipped plans stay as they are. Measured by
+``tools/bench_tours.py`` (record ``tools/results/tours.json``; random Euclidean instances, 10
+seeds per size): LKH's tours are shorter, by a median 2.0 % at 20 viewpoints and 4.0-4.9 % at
+50-200, never longer, and take 7-150x the wall time (median 0.49 s against 0.07 s at 100
+viewpoints). Switching the multirotor to LKH is a behaviour change (every plan's order) left
+for its own change; the arm's ordering already uses LKH.
+"""
 
 from __future__ import annotations
 

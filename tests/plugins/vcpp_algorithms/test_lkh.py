@@ -7,7 +7,7 @@ import itertools
 import numpy as np
 import pytest
 
-from vcpp_sequencing import lkh
+from vcpp_algorithms import lkh
 
 
 def euclid(points):

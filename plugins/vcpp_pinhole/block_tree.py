@@ -18,6 +18,7 @@ import numpy as np
 BLOCK = 16  # points per culling block (one bit each in a uint16 mask)
 FAN = 8  # children per tree node (one bit each in the group test's mask)
 ROWS = 9  # bound rows per node, see block_bounds
+HALF_ANGLE, LOWEST = 7, 8  # block_bounds' columns: cone half-angle, lowest p . axis
 MORTON_BITS = 19  # per axis: 57 bits of curve under the 7 bits of the normal's bin, in a uint64 key
 
 
@@ -59,8 +60,8 @@ def block_bounds(points: np.ndarray, normals: np.ndarray, starts: np.ndarray) ->
     axis[~spread] /= norm[~spread, None]
     out[:, 4:7] = axis
     cosines = np.minimum.reduceat((normals * axis[run]).sum(axis=1), starts)
-    out[:, 7] = np.where(spread, math.pi, np.arccos(np.clip(cosines, -1.0, 1.0))) + 1e-9
-    out[:, 8] = np.minimum.reduceat((points * axis[run]).sum(axis=1), starts)
+    out[:, HALF_ANGLE] = np.where(spread, math.pi, np.arccos(np.clip(cosines, -1.0, 1.0))) + 1e-9
+    out[:, LOWEST] = np.minimum.reduceat((points * axis[run]).sum(axis=1), starts)
     return out
 
 

@@ -19,7 +19,7 @@ import numpy as np
 
 from vcpp.model.camera import Camera
 
-from vcpp_pinhole.block_tree import BLOCK, FAN, BlockTree
+from vcpp_pinhole.block_tree import BLOCK, FAN, HALF_ANGLE, LOWEST, BlockTree
 
 # numba's thread count is the callers' (casting.py); reading it loads a threading layer: prefer
 # OpenMP, as the TBB found here is too old and warns.
@@ -27,6 +27,13 @@ numba.config.THREADING_LAYER_PRIORITY = ["omp", "workqueue", "tbb"]
 ALL_PAIRS = 2**62  # a pair budget that never stops a scan
 ENTRIES = 4_000_000  # at most this many blocks seen (+ one camera's worth) per scan, 6 B each
 CAMERAS_PER_SCAN = 65536
+# Positions in the camera vector ``cam`` the kernels read (built by ``_camera_arrays``); numba
+# folds these module constants into the compiled code, so naming them costs nothing.
+FX, FY, CX, CY, WIDTH, HEIGHT, DEPTH_MIN, DEPTH_MAX, COS_INCIDENCE = range(9)
+# Positions in a tree node's row as ``_group_mask`` reads it (built by ``_with_incidence``): the
+# bounds of ``block_tree.block_bounds`` with the maximum incidence folded in.
+(CENTRE_X, CENTRE_Y, CENTRE_Z, RADIUS, AXIS_X, AXIS_Y, AXIS_Z, COS_PHI, SIN_PHI, PHI, LOWEST_ALONG_AXIS,
+ FACING_SLACK) = range(12)
 MIN_CAMERAS_PER_THREAD = 64  # fewer are scanned on one thread  # a scan's per-camera arrays stay small however many cameras remain
 
 
@@ -36,7 +43,7 @@ def _block_mask(cam, c, rows, xyz, nrm, b):
     faces the camera within the maximum incidence. Branch-free over the block's points (NaN
     padding never passes), so the compiler vectorises it. rows: the camera's depth axis and its
     pixel axes scaled by fx, cx and fy, cy (so u z and v z need no division)."""
-    cos2 = cam[8] * cam[8]
+    cos2 = cam[COS_INCIDENCE] * cam[COS_INCIDENCE]
     mask = 0
     for t in range(BLOCK):
         j = b * BLOCK + t
@@ -46,8 +53,8 @@ def _block_mask(cam, c, rows, xyz, nrm, b):
         vz = dx * rows[2, 0] + dy * rows[2, 1] + dz * rows[2, 2]
         facing = -(dx * nrm[0, j] + dy * nrm[1, j] + dz * nrm[2, j])
         dist2 = dx * dx + dy * dy + dz * dz
-        ok = ((z >= cam[6]) & (z <= cam[7]) & (uz >= 0.0) & (uz <= cam[4] * z) & (vz >= 0.0)
-              & (vz <= cam[5] * z) & (facing > 0.0) & (facing * facing >= cos2 * dist2))
+        ok = ((z >= cam[DEPTH_MIN]) & (z <= cam[DEPTH_MAX]) & (uz >= 0.0) & (uz <= cam[WIDTH] * z)
+              & (vz >= 0.0) & (vz <= cam[HEIGHT] * z) & (facing > 0.0) & (facing * facing >= cos2 * dist2))
         mask |= np.uint32(ok) << t
     return mask
 
@@ -77,22 +84,23 @@ def _group_mask(cam, planes, c, r, bt, first, count):
     mask = 0
     for t in range(count):
         b = first + t
-        dx, dy, dz = bt[0, b] - c[0], bt[1, b] - c[1], bt[2, b] - c[2]
-        rho = bt[3, b]
+        dx, dy, dz = bt[CENTRE_X, b] - c[0], bt[CENTRE_Y, b] - c[1], bt[CENTRE_Z, b] - c[2]
+        rho = bt[RADIUS, b]
         z = dx * r[0, 2] + dy * r[1, 2] + dz * r[2, 2]
         x = dx * r[0, 0] + dy * r[1, 0] + dz * r[2, 0]
         y = dx * r[0, 1] + dy * r[1, 1] + dz * r[2, 1]
-        out = (z + rho < cam[6]) | (z - rho > cam[7])
+        out = (z + rho < cam[DEPTH_MIN]) | (z - rho > cam[DEPTH_MAX])
         for k in range(4):
             out |= planes[k, 0] * x + planes[k, 1] * y + planes[k, 2] * z < -rho
         dist = math.sqrt(dx * dx + dy * dy + dz * dz)
-        lead = c[0] * bt[4, b] + c[1] * bt[5, b] + c[2] * bt[6, b] - bt[10, b]
-        slab_out = lead < bt[11, b] * dist - abs(bt[11, b]) * rho - 1e-9
+        lead = (c[0] * bt[AXIS_X, b] + c[1] * bt[AXIS_Y, b] + c[2] * bt[AXIS_Z, b]
+                - bt[LOWEST_ALONG_AXIS, b])
+        slab_out = lead < bt[FACING_SLACK, b] * dist - abs(bt[FACING_SLACK, b]) * rho - 1e-9
         sin_b = rho / dist
-        wide = (bt[9, b] >= 0.5 * math.pi) & (sin_b >= bt[8, b])
+        wide = (bt[PHI, b] >= 0.5 * math.pi) & (sin_b >= bt[SIN_PHI, b])
         cos_b = math.sqrt(max(1.0 - sin_b * sin_b, 0.0))
-        cos_axis = -(dx * bt[4, b] + dy * bt[5, b] + dz * bt[6, b]) / dist
-        cone_out = (cos_axis < bt[7, b] * cos_b - bt[8, b] * sin_b) & (wide ^ True)
+        cos_axis = -(dx * bt[AXIS_X, b] + dy * bt[AXIS_Y, b] + dz * bt[AXIS_Z, b]) / dist
+        cone_out = (cos_axis < bt[COS_PHI, b] * cos_b - bt[SIN_PHI, b] * sin_b) & (wide ^ True)
         out |= (dist > rho) & (slab_out | cone_out)
         mask |= np.uint32(out ^ True) << t
     return mask
@@ -115,8 +123,8 @@ def _scan(cam, planes, centres, rotations, xyz, nrm, tree_t, level_first, level_
         c, r = centres[i], rotations[i]
         for a in range(3):
             rows[0, a] = r[a, 2]
-            rows[1, a] = cam[0] * r[a, 0] + cam[2] * r[a, 2]
-            rows[2, a] = cam[1] * r[a, 1] + cam[3] * r[a, 2]
+            rows[1, a] = cam[FX] * r[a, 0] + cam[CX] * r[a, 2]
+            rows[2, a] = cam[FY] * r[a, 1] + cam[CY] * r[a, 2]
         level, node, sp, full = top + 1, 0, 0, False  # from a virtual root over the top level
         while True:
             child, first = level - 1, node * FAN
@@ -337,16 +345,18 @@ class RayBuffer:
 
 def _with_incidence(blocks: np.ndarray, max_incidence_rad: float) -> np.ndarray:
     """Block rows as ``_group_mask`` reads them: phi = cone half-angle + max incidence."""
-    phi = np.minimum(blocks[:, 7] + max_incidence_rad, math.pi)
-    slack = math.cos(max_incidence_rad) - 2.0 * np.sin(blocks[:, 7] / 2.0)
-    return np.ascontiguousarray(np.column_stack([blocks[:, :7], np.cos(phi), np.sin(phi), phi,
-                                                 blocks[:, 8], slack]))
+    phi = np.minimum(blocks[:, HALF_ANGLE] + max_incidence_rad, math.pi)
+    slack = math.cos(max_incidence_rad) - 2.0 * np.sin(blocks[:, HALF_ANGLE] / 2.0)
+    return np.ascontiguousarray(np.column_stack([blocks[:, :HALF_ANGLE], np.cos(phi), np.sin(phi), phi,
+                                                 blocks[:, LOWEST], slack]))
 
 
 def _camera_arrays(camera: Camera) -> tuple[np.ndarray, np.ndarray]:
-    cam = np.array([camera.fx_px, camera.fy_px, camera.cx_px, camera.cy_px, camera.width_px,
-                    camera.height_px, camera.depth_min_m, camera.depth_max_m,
-                    math.cos(camera.max_incidence_rad), camera.max_incidence_rad])
+    cam = np.empty(COS_INCIDENCE + 1)
+    cam[[FX, FY, CX, CY]] = camera.fx_px, camera.fy_px, camera.cx_px, camera.cy_px
+    cam[[WIDTH, HEIGHT]] = camera.width_px, camera.height_px
+    cam[[DEPTH_MIN, DEPTH_MAX]] = camera.depth_min_m, camera.depth_max_m
+    cam[COS_INCIDENCE] = math.cos(camera.max_incidence_rad)
     # inward unit normals of the four side planes through the optical centre (camera axes)
     raw = np.array([[1.0, 0.0, camera.cx_px / camera.fx_px],
                     [-1.0, 0.0, (camera.width_px - camera.cx_px) / camera.fx_px],

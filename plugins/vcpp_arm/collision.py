@@ -1,4 +1,7 @@
-"""Collision model of the cell with coal through pinocchio: robot vs part, table, ground and itself."""
+"""Collision model of the cell with coal through pinocchio: robot vs part, table, ground and itself.
+
+coal, not the multirotor's python-fcl: pinocchio's geometry model and collision pairs are coal's
+(why the two are kept: ``vcpp_multirotor.collision``)."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field

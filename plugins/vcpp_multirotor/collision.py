@@ -1,4 +1,11 @@
-"""Exact clearance tests against the scene with FCL: spheres at points, capsules along segments."""
+"""Exact clearance tests against the scene with FCL: spheres at points, capsules along segments.
+
+python-fcl here, coal for the arm (``vcpp_arm.collision``): two collision libraries, kept because
+the arm cannot leave coal (pinocchio's collision model is built on it: ``pin`` requires ``coal``)
+and the UAV install should not need it: coal with what it requires installs 287.6 MB against
+python-fcl's 28.3 MB (``tools/dependency_size.py``, ``tools/results/collision_install_size.txt``),
+and the base install is the UAV toolchain, the arm stack an extra.
+"""
 
 from __future__ import annotations
 

@@ -1,4 +1,12 @@
-"""OSM XML reader (.osm, .osm.bz2, .osm.gz) into OsmData, streaming with ElementTree."""
+"""OSM XML reader (.osm, .osm.bz2, .osm.gz, .osm.xz) into OsmData, streaming with ElementTree.
+
+Kept by hand beside pyosmium (which reads the PBF files, ``read_pbf``) because pyosmium lacks,
+measured by ``tools/osm_library_probe.py`` (``tools/results/osm_library_probe.txt``): JOSM's
+``action="delete"`` (it returns the deleted building as a live one), a bad element (a
+non-integer node ref aborts the whole file, where this reader drops that ref with a warning
+naming the way) and .osm.xz files (not detected). Its speed is no reason either way: both read
+the shipped XML extracts in well under a second.
+"""
 
 from __future__ import annotations
 

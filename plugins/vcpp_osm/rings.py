@@ -1,4 +1,11 @@
-"""Join way segments end to end into closed rings (multipolygon relations split rings over ways)."""
+"""Join way segments end to end into closed rings (multipolygon relations split rings over ways).
+
+Kept by hand beside pyosmium's area assembly, which lacks what the import guarantees: it works
+only inside libosmium's own reading of .osm/.pbf files (the Overpass JSON and GeoJSON imports
+share this code), and pyosmium's AreaManager takes no problem reporter, so a multipolygon it
+cannot close comes back as an area with no rings and no reason, where ``assemble`` skips it
+naming the relation and why (``tools/osm_library_probe.py``, ``tools/results/osm_library_probe.txt``).
+"""
 
 from __future__ import annotations
 

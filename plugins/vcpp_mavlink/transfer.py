@@ -1,4 +1,13 @@
-"""The MAVLink mission protocol (upload and download, any mission_type) with timeouts and retries."""
+"""The MAVLink mission protocol (upload and download, any mission_type) with timeouts and retries.
+
+Kept by hand beside MAVSDK's MissionRaw (the ``[uav]`` extra; the tests check both agree on
+our files against MAVSDK's own MissionRawServer) because ``vcpp upload`` does the whole
+conversation over one pymavlink link: the heartbeat's autopilot check, the fence parameters,
+fence and mission transfers and their read-back, which MAVSDK could only do over a second
+connection of its own (a serial port opens once); and because ``upload_mission(items)``
+returns nothing but a result, where this reports resends, restarts and busy refusals
+(``tools/mavlink_library_probe.py``; an API check, not a timed comparison).
+"""
 
 from __future__ import annotations
 

@@ -1,4 +1,11 @@
-"""QGC WPL 110 text missions (``.waypoints``), written and read."""
+"""QGC WPL 110 text missions (``.waypoints``), written and read.
+
+Kept by hand beside pymavlink's ``mavwp.MAVWPLoader`` because its ``save`` writes six decimals
+(1e-6 degree, up to 5.6 cm of rounding where MISSION_ITEM_INT carries 1e-7 degree: one shipped
+Helsinki waypoint moves 13.4 mm), straight to the named file (not all-or-nothing), and its
+items are float MISSION_ITEMs; this writer keeps eight decimals and the e7 integers
+(``tools/mavlink_library_probe.py``, ``tools/results/mavlink_library_probe.txt``).
+"""
 
 from __future__ import annotations
 

@@ -90,21 +90,30 @@ def gtsp_tour(matrix: np.ndarray, clusters: list[np.ndarray], *, runs: int = 1,
 
 
 def best_members(matrix: np.ndarray, clusters_in_order: list[np.ndarray]) -> np.ndarray:
+    """For a fixed cluster order, the node per cluster minimising home -> ... -> home, on a full
+    matrix with home last (``cheapest_members``)."""
+    return cheapest_members(lambda a, b: matrix[a, b], clusters_in_order)
+
+
+def cheapest_members(cost, clusters_in_order: list[np.ndarray], home: int = -1) -> np.ndarray:
     """For a fixed cluster order, the node per cluster minimising home -> ... -> home (exact DP
-    over the layered graph, O(k l^2))."""
+    over the layered graph, O(k l^2)). ``cost(a, b)``: travel between equal-shape node arrays
+    (a platform's lower-bound or exact times, or a matrix lookup); ties go to the lowest index."""
     if not clusters_in_order:
         return np.zeros(0, int)
-    cost = matrix[-1, clusters_in_order[0]].copy()
-    back: list[np.ndarray] = []
-    for prev, cur in zip(clusters_in_order[:-1], clusters_in_order[1:]):
-        step = cost[:, None] + matrix[np.ix_(prev, cur)]
-        back.append(np.argmin(step, axis=0))
-        cost = step.min(axis=0)
-    pick = [int(np.argmin(cost + matrix[clusters_in_order[-1], -1]))]
-    for b in reversed(back):
-        pick.append(int(b[pick[-1]]))
-    pick.reverse()
-    return np.array([c[p] for c, p in zip(clusters_in_order, pick)], int)
+    prev, best, back = np.array([home]), np.zeros(1), []
+    for group in clusters_in_order:
+        a, b = np.meshgrid(prev, group, indexing="ij")
+        total = best[:, None] + cost(a, b)
+        arg = np.argmin(total, axis=0)
+        back.append(arg)
+        best, prev = total[arg, np.arange(len(group))], group
+    k = int(np.argmin(best + cost(prev, np.full(len(prev), home))))
+    picks = []
+    for group, arg in zip(reversed(clusters_in_order), reversed(back)):
+        picks.append(group[k])
+        k = int(arg[k])
+    return np.array(picks[::-1], int)
 
 
 def _integer_weights(matrix: np.ndarray, top: int) -> np.ndarray:

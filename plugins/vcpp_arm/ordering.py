@@ -5,7 +5,7 @@ import numpy as np
 
 from vcpp.stages.travel import HOME, cluster_nodes
 
-from vcpp_algorithms.lkh import tsp_order
+from vcpp_algorithms.lkh import cheapest_members, tsp_order
 
 
 def order_and_pick(travel, chosen: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -24,24 +24,7 @@ def order_and_pick(travel, chosen: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def pick_nodes(travel, ordered_groups: list[np.ndarray], exact: bool = False) -> np.ndarray:
     """For a fixed cluster order, the node per cluster minimising home -> ... -> home (DP)."""
-    cost = travel.travel_s if exact else travel.lower_bound_s
-    prev_nodes = np.array([HOME])
-    best = np.zeros(1)
-    back: list[np.ndarray] = []
-    for group in ordered_groups:
-        a, b = np.meshgrid(prev_nodes, group, indexing="ij")
-        total = best[:, None] + cost(a, b)
-        arg = np.argmin(total, axis=0)
-        back.append(arg)
-        best = total[arg, np.arange(len(group))]
-        prev_nodes = group
-    end = best + cost(prev_nodes, np.full(len(prev_nodes), HOME))
-    k = int(np.argmin(end))
-    picks = []
-    for group, arg in zip(reversed(ordered_groups), reversed(back)):
-        picks.append(group[k])
-        k = int(arg[k])
-    return np.array(picks[::-1], int)
+    return cheapest_members(travel.travel_s if exact else travel.lower_bound_s, ordered_groups, HOME)
 
 
 def _cluster_costs(travel, groups: list[np.ndarray]) -> np.ndarray:

@@ -74,7 +74,7 @@ def test_small_tours_need_no_lkh():
 
 GTSP_60_CLUSTERS = """
 import numpy as np
-from vcpp_sequencing.lkh import gtsp_tour
+from vcpp_algorithms.lkh import gtsp_tour
 rng = np.random.default_rng(0)
 pts = rng.random((60 * 6 + 1, 3)) * 100
 m = np.linalg.norm(pts[:, None] - pts[None], axis=2)

@@ -64,11 +64,12 @@ def counts(visibility: sp.csr_matrix, chosen: np.ndarray) -> np.ndarray:
 
 
 def prune(visibility: sp.csr_matrix, chosen: np.ndarray, target: CoverTarget,
-          keep: "callable | None" = None, *, order: PruneOrder = "last-added") -> np.ndarray:
+          keep: "callable | None" = None, *, order: "PruneOrder | callable" = "last-added") -> np.ndarray:
     """Drop viewpoints the requirement does not need; the survivors keep their order.
 
-    ``order`` is which are tried first: "last-added", or "least-critical" (fewest patches
-    depending on them, counted before any removal; ties in ``chosen`` order).
+    ``order`` is which are tried first: "last-added", "least-critical" (fewest patches
+    depending on them, counted before any removal), or a key per viewpoint (lowest first);
+    ties in ``chosen`` order.
     ``keep(rest) -> bool`` may veto a removal (e.g. to keep the selection connected).
     """
     chosen = [int(c) for c in chosen]
@@ -78,7 +79,10 @@ def prune(visibility: sp.csr_matrix, chosen: np.ndarray, target: CoverTarget,
     def lost(c: int) -> int:
         return int(np.sum(count[_row(visibility, c)] == target.gamma))
 
-    tries = list(reversed(chosen)) if order == "last-added" else sorted(chosen, key=lost)
+    if order == "last-added":
+        tries = list(reversed(chosen))
+    else:
+        tries = sorted(chosen, key=lost if order == "least-critical" else order)
     for c in tries:
         loss = lost(c)
         if covered - loss < target.needed:

@@ -7,7 +7,7 @@ import itertools
 import numpy as np
 import scipy.sparse as sp
 
-from vcpp_algorithms.multicover import CoverTarget, counts
+from vcpp_algorithms.multicover import CoverTarget, counts, prune
 
 
 class CoverMoves:
@@ -34,16 +34,9 @@ class CoverMoves:
 
     def drop_redundant(self) -> int:
         """Remove views the requirement does not need, lowest weight first; how many went."""
-        dropped = 0
-        gamma, slack = self.target.gamma, self.covered - self.target.needed
-        for c in sorted(self.chosen, key=lambda c: self.weight[c]):
-            row = self.row(c)
-            lost = int(np.sum(self.count[row] == gamma))
-            if lost <= slack:
-                self.chosen.remove(c)
-                self.count[row] -= 1
-                slack -= lost
-                dropped += 1
+        kept = prune(self.vis, self.chosen, self.target, order=lambda c: self.weight[c])
+        dropped = len(self.chosen) - len(kept)
+        self.chosen, self.count = kept.tolist(), counts(self.vis, kept)
         return dropped
 
     def best_addition(self, count: np.ndarray, exclude: set[int]) -> tuple[int, int]:

@@ -34,3 +34,10 @@ def test_greedy_takes_the_largest_gain_and_stops_when_stuck():
     unreachable = CoverTarget.of(VIS, Requirement(multiplicity=3))
     assert unreachable.needed == 0 and unreachable.capped
     assert greedy(VIS, unreachable, stop_when_stuck=True).tolist() == []
+
+
+def test_prune_by_a_key_tries_the_lowest_first():
+    target = CoverTarget.of(VIS, Requirement())
+    weight = {0: 0.9, 1: 0.1, 2: 0.5}
+    assert prune(VIS, [0, 1, 2], target, order=weight.get).tolist() == [0]  # 1 and 2 go, 0 stays
+    assert prune(VIS, [0, 1, 2], target, order=lambda c: -weight[c]).tolist() == [1, 2]

@@ -19,9 +19,9 @@ from vcpp.pipeline import make_stage, run
 from vcpp.plugins import load_plugins
 
 MISSIONS = Path(__file__).resolve().parents[3] / "missions"
-VERDICTS = {"50_box_reconstruction_check.toml": "FAILED (passed in 0/5)",
+VERDICTS = {"50_box_reconstruction_check.toml": "PASSED in 5/5",
             "51_box_minimal_plan_check.toml": "FAILED (passed in 0/5)",
-            "52_box_connected_plan_check.toml": "FAILED (passed in 0/5)"}
+            "52_box_connected_plan_check.toml": "PASSED in 5/5"}
 GLOG_LINE = re.compile(r"^[IWEF]\d{8} |Failed to create any sparse model|sparse model", re.M)
 
 
@@ -30,9 +30,9 @@ def plugins():
     return load_plugins()
 
 
-@pytest.mark.parametrize("mission, views", [("50_box_reconstruction_check.toml", 16),
+@pytest.mark.parametrize("mission, views", [("50_box_reconstruction_check.toml", 20),
                                             ("51_box_minimal_plan_check.toml", 10),
-                                            ("52_box_connected_plan_check.toml", 14)])
+                                            ("52_box_connected_plan_check.toml", 24)])
 def test_mission_plans_and_exports_the_planned_cameras_for_colmap(plugins, tmp_path, mission, views, recheck_coverage):
     m = load_mission(MISSIONS / mission)
     plan = run(m, plugins)
@@ -48,8 +48,12 @@ def test_mission_plans_and_exports_the_planned_cameras_for_colmap(plugins, tmp_p
     checker = make_stage(plugins.checkers, m.checks[0])
     assert checker.name == "recon"
     o = checker.options
-    assert o.max_image_side_px == (1024 if mission.startswith("50") else 800)
+    assert o.max_image_side_px == (800 if mission.startswith("51") else 1024)
     assert o.min_recall == 0.5 and o.repeats == 5 and o.rematch
+    if mission.startswith("52"):  # COLMAP's own mapper thresholds
+        assert (o.init_min_inliers, o.register_min_inliers) == (100, 30)
+    if mission.startswith(("50", "52")):  # the connected cover of thesis ch. 5
+        assert m.stages["solver"].name == "connected-greedy" and plan.selection.info["components"] == 1
 
 
 @pytest.mark.slow
@@ -67,12 +71,10 @@ def test_the_recon_verdict_is_the_one_the_mission_states_in_all_five_seeds(missi
     assert verdict in (MISSIONS / mission).read_text()  # the comment says what the check says
     assert done.returncode == (0 if verdict.startswith("PASSED") else 1)
     assert report["passed"] == verdict.startswith("PASSED")
-    if mission.startswith("50"):  # one model of 15 of the 17 views (the real-surface plan), all placed
-        assert all(r["registered"] == r["placed"] == 15 and r["models"] == 1 for r in runs)
-        assert all(r["recall"] > 0.7 for r in runs)
-    elif mission.startswith("51"):  # nothing reconstructs
+    planned = report["metrics"]["planned"]
+    if mission.startswith("51"):  # nothing reconstructs
         assert all(r["registered"] == 0 for r in runs)
-    else:  # connected, on the real-surface plan's 14 views: 8 register, in two models
-        assert all(r["registered"] == 8 and r["models"] == 2 for r in runs)
-        assert all(r["recall"] < 0.5 for r in runs)
+    else:  # every planned view registered and placed, in one model, in every seed
+        assert all(r["registered"] == r["placed"] == planned and r["models"] == 1 for r in runs)
+        assert all(r["recall"] > 0.7 for r in runs)
     assert not GLOG_LINE.search(done.stdout + done.stderr), done.stdout + done.stderr  # COLMAP's log

@@ -125,3 +125,22 @@ def test_nan_costs_rank_last_and_bad_fitness_shapes_are_reported():
 def test_config_rejects_impossible_values(field, kw):
     with pytest.raises(ValueError, match=field):
         RkgaConfig(**kw)
+
+
+def test_ga_parameters_are_declared_once_and_checked_with_the_field_named():
+    from dataclasses import fields
+
+    from vcpp_algorithms.rkga import GaParameters
+    from vcpp_sequencing.settings import GaOptions
+    from vcpp_viewplan.rkga_solver import RkgaSolver
+
+    shared = [f.name for f in fields(GaParameters)]
+    for cls in (RkgaConfig, RkgaSolver.Options, GaOptions):
+        assert issubclass(cls, GaParameters) and all(n in {f.name for f in fields(cls)} for n in shared)
+    assert (RkgaSolver.Options().stall_generations, GaOptions().stall_generations, RkgaConfig().stall_generations) == (40, 40, None)
+    with pytest.raises(ValueError, match="^population: must be >= 2, got 1"):
+        GaOptions(population=1)
+    with pytest.raises(ValueError, match="^elite_fraction: must be in"):
+        RkgaSolver.Options(elite_fraction=1.0)
+    assert RkgaSolver.Options(population=10).config() == RkgaConfig(population=10, stall_generations=40, time_limit_s=300.0,
+                                                                      initial_fraction=0.0, initial_sigma=0.0)

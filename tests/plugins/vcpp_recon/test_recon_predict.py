@@ -5,13 +5,14 @@ seed (RANSAC), so the assertions have margins."""
 
 from __future__ import annotations
 
+import fcntl
 import json
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from vcpp.stages import StageContext
+from vcpp.stages import CheckReport, StageContext
 from vcpp_recon.checkers import ColmapChecker, ReconChecker
 from vcpp_recon.options import ReconOptions
 
@@ -28,9 +29,24 @@ def predict(write_plan, folder: Path, positions, rotations):
     return ReconChecker(OPTIONS).check(plan, None, folder / "out", ctx)
 
 
-@pytest.fixture(scope="module")
-def full(tmp_path_factory, write_plan, ring_views):
-    return predict(write_plan, tmp_path_factory.mktemp("full"), *ring_views)
+@pytest.fixture(scope="session")
+def full(tmp_path_factory, write_plan, ring_views, worker_id):
+    """The 36-view plan checked once per test session, not once per xdist worker (the
+    pytest-xdist recipe: the first worker to get here runs it under a file lock, the others
+    read its report from the folder all workers share)."""
+    if worker_id == "master":
+        return predict(write_plan, tmp_path_factory.mktemp("full"), *ring_views)
+    shared = tmp_path_factory.getbasetemp().parent / "recon_full"
+    shared.mkdir(exist_ok=True)
+    with open(shared / "lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if not (shared / "report.json").is_file():
+            r = predict(write_plan, shared, *ring_views)
+            (shared / "report.json").write_text(json.dumps(
+                {"checker": r.checker, "passed": r.passed, "metrics": r.metrics,
+                 "lines": list(r.lines), "files": [str(f) for f in r.files]}))
+    done = json.loads((shared / "report.json").read_text())
+    return CheckReport(**{**done, "lines": tuple(done["lines"]), "files": tuple(Path(f) for f in done["files"])})
 
 
 def tau2(report):

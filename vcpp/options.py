@@ -2,36 +2,219 @@
 
 Document a field with a string literal right after it (an attribute docstring) or with
 ``field(metadata={"help": "...", "unit": "..."})``; ``option_docs`` reads both for
-``vcpp stages KIND NAME``, and the unit defaults to the one the field's name ends with."""
+``vcpp stages KIND NAME``, and the unit defaults to the one the field's name ends with.
+
+Declare a field's allowed values in its annotation with annotated-types' constraints
+(re-exported here), ``count: Annotated[int, Ge(1)] = 8``, ``share: Annotated[float,
+Interval(gt=0, le=1)]``, ``sizes_m: tuple[Annotated[float, Gt(0)], ...]``, ``MinLen(3)``, or
+``Check(test, "a plain file name")`` for what a bound cannot say; ``Options`` checks them all in
+one place (``check_declared``, before a subclass's own ``__post_init__``) and the listing shows them.
+annotated-types only declares (pydantic and msgspec read the same objects); the checking is
+here, ~60 lines, because pydantic's dataclasses cost ~150 ms of import and change coercion."""
 
 from __future__ import annotations
 
 import ast
 import collections.abc
 import dataclasses
+import functools
 import inspect
 import math
 import textwrap
 import types
 import typing
-from typing import Any, Literal, Mapping, TypeVar, get_args, get_origin, get_type_hints
+from typing import Annotated, Any, Callable, Literal, Mapping, TypeVar, get_args, get_origin, get_type_hints
+
+from annotated_types import BaseMetadata, Ge, Gt, Interval, Le, Len, Lt, MaxLen, MinLen, Unit
 
 from vcpp.errors import MissionError
 from vcpp.registry import did_you_mean
 
+__all__ = ["Annotated", "Check", "Ge", "Gt", "Interval", "LatLonDeg", "Le", "Len", "Lt", "MaxLen", "MinLen",
+           "OptionValueError", "Options", "PLAIN_FILE_NAME", "Unit", "check_declared", "option_docs",
+           "parse_options"]
+
 O = TypeVar("O")
+
+
+@dataclasses.dataclass(frozen=True)
+class Check(BaseMetadata):
+    """A constraint no bound can say: ``test(value)`` must hold; ``says`` completes 'must be ...'."""
+
+    test: Callable[[Any], bool]
+    says: str
+
+
+def is_plain_file_name(name: str) -> bool:
+    return bool(name) and "/" not in name and "\\" not in name and name not in (".", "..")
+
+
+PLAIN_FILE_NAME = Check(is_plain_file_name, "a plain file name (no folder)")
+"""For an exporter's output file name, written inside the plan folder."""
+
+LatLonDeg = tuple[Annotated[float, Interval(ge=-90, le=90)], Annotated[float, Interval(ge=-180, le=180)]]
+"""A (latitude, longitude) pair in degrees."""
+
+
+class OptionValueError(ValueError):
+    """An option's value breaks a declared constraint; ``key`` names the option (``scale[1]``)."""
+
+    def __init__(self, key: str, reason: str) -> None:
+        self.key, self.reason = key, reason
+        super().__init__(f"{key}: {reason}")
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class Options:
     """Base of every stage's nested ``Options``; subclass it as a frozen, kw_only dataclass.
 
-    Each field's type is checked when a table is parsed; add ``__post_init__`` checks that raise
-    ``ValueError`` for impossible values (the message is reported with the field's place).
+    Each field's type is checked when a table is parsed and its declared constraints
+    (``Annotated[int, Ge(1)]``) whenever an instance is made; a ``__post_init__`` of a subclass
+    is for checks across fields only (raise ``ValueError`` naming the key): it runs after the
+    declared checks, so it may rely on them.
     """
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        own = cls.__dict__.get("__post_init__")
+        if own is not None and not getattr(own, "_after_declared", False):
+            @functools.wraps(own)
+            def __post_init__(self) -> None:  # declared checks first, then the subclass's own
+                check_declared(self)
+                own(self)
+
+            __post_init__._after_declared = True
+            cls.__post_init__ = __post_init__
+
+    def __post_init__(self) -> None:
+        check_declared(self)
 
     def to_dict(self) -> dict[str, Any]:
         return {f.name: _plain(getattr(self, f.name)) for f in dataclasses.fields(self)}
+
+
+def check_declared(options: Options) -> None:
+    """Raise ``OptionValueError`` for the first field whose value breaks its declared constraints."""
+    for name, tp in _constrained_fields(type(options)):
+        check_value(tp, getattr(options, name), name)
+
+
+@functools.cache
+def _constrained_fields(cls: type) -> tuple[tuple[str, Any], ...]:
+    hints = get_type_hints(cls, include_extras=True)
+    return tuple((f.name, hints[f.name]) for f in dataclasses.fields(cls)
+                 if f.name in hints and _has_constraints(hints[f.name]))
+
+
+def _has_constraints(tp: Any) -> bool:
+    if get_origin(tp) is Annotated:
+        return True
+    return any(_has_constraints(a) for a in get_args(tp) if a is not Ellipsis)
+
+
+def check_value(tp: Any, value: Any, key: str) -> None:
+    """Check ``value`` against the constraints inside annotation ``tp`` (through unions, tuples)."""
+    origin = get_origin(tp)
+    if origin is Annotated:
+        inner, *meta = get_args(tp)
+        check_value(inner, value, key)
+        constraints = list(_flat(meta))
+        bounds = [m for m in constraints if isinstance(m, (Gt, Ge, Lt, Le))]
+        if bounds and not all(_holds(b, value) for b in bounds):
+            raise OptionValueError(key, f"must be {bounds_text(bounds, _unit_in(meta, key))}, got {value!r}")
+        for m in constraints:
+            if isinstance(m, (MinLen, MaxLen)) and not _length_ok(m, value):
+                raise OptionValueError(key, f"needs {length_text([m])}, got {len(value)}")
+            if isinstance(m, Check) and not m.test(value):
+                raise OptionValueError(key, f"must be {m.says}, got {value!r}")
+    elif origin in (typing.Union, types.UnionType):
+        if value is None:
+            return
+        arms = [a for a in get_args(tp) if a is not type(None)]
+        fitting = [a for a in arms if _fits(a, value)] or arms
+        check_value(fitting[0], value, key)
+    elif origin in (tuple, list) and isinstance(value, (tuple, list)):
+        args = get_args(tp)
+        each = args[:1] * len(value) if len(args) == 2 and args[1] is Ellipsis else args
+        for i, (arg, item) in enumerate(zip(each, value)):
+            check_value(arg, item, f"{key}[{i}]")
+
+
+def _flat(meta) -> typing.Iterator[Any]:
+    for m in meta:
+        yield from (_flat(m) if isinstance(m, Interval) else (m,))
+
+
+def _holds(bound, value) -> bool:
+    if isinstance(bound, Gt):
+        return value > bound.gt
+    if isinstance(bound, Ge):
+        return value >= bound.ge
+    if isinstance(bound, Lt):
+        return value < bound.lt
+    return value <= bound.le
+
+
+def _length_ok(m, value) -> bool:
+    return len(value) >= m.min_length if isinstance(m, MinLen) else len(value) <= m.max_length
+
+
+def _fits(tp: Any, value: Any) -> bool:
+    """Whether ``value`` is of the shape of union arm ``tp`` (a tuple for a tuple, else a scalar)."""
+    base = get_args(tp)[0] if get_origin(tp) is Annotated else tp
+    is_seq = get_origin(base) in (tuple, list)
+    return is_seq == isinstance(value, (tuple, list))
+
+
+def _unit_in(meta, key: str) -> str:
+    units = [m.unit for m in meta if isinstance(m, Unit)]
+    return units[0] if units else unit_of(key.split("[")[0])
+
+
+def bounds_text(bounds, unit: str = "") -> str:
+    """'> 0 m', '>= 1', 'in (0, 1]' for a list of annotated-types bounds."""
+    low = next((("(", b.gt) for b in bounds if isinstance(b, Gt)), None) or \
+        next((("[", b.ge) for b in bounds if isinstance(b, Ge)), None)
+    high = next(((")", b.lt) for b in bounds if isinstance(b, Lt)), None) or \
+        next((("]", b.le) for b in bounds if isinstance(b, Le)), None)
+    unit = f" {unit}" if unit and unit != "0..1" else ""
+    if low and high:
+        return f"in {low[0]}{_num(low[1])}, {_num(high[1])}{high[0]}{unit}"
+    sign, edge = ({"(": ">", "[": ">="}[low[0]], low[1]) if low else ({")": "<", "]": "<="}[high[0]], high[1])
+    return f"{sign} {_num(edge)}{unit}"
+
+
+def _num(x: float) -> str:
+    return str(int(x)) if float(x).is_integer() and abs(x) < 1e15 else f"{x:g}"
+
+
+def length_text(lengths) -> str:
+    """'at least 3 values' / 'at most 6 values' for MinLen/MaxLen."""
+    values = lambda n: f"{n} value" if n == 1 else f"{n} values"
+    return "; ".join(f"at least {values(m.min_length)}" if isinstance(m, MinLen)
+                     else f"at most {values(m.max_length)}" for m in lengths)
+
+
+def constraint_text(tp: Any, key: str = "") -> str:
+    """The declared constraints of annotation ``tp`` as one phrase: '> 0', 'each in [0, 1]'."""
+    origin = get_origin(tp)
+    if origin is Annotated:
+        inner, *meta = get_args(tp)
+        flat = list(_flat(meta))
+        bounds = [m for m in flat if isinstance(m, (Gt, Ge, Lt, Le))]
+        parts = [bounds_text(bounds)] if bounds else []  # the listing shows the unit beside the type
+        parts += [length_text([m]) for m in flat if isinstance(m, (MinLen, MaxLen))]
+        parts += [m.says for m in flat if isinstance(m, Check)]
+        return ", ".join(p for p in [constraint_text(inner, key), *parts] if p)
+    if origin in (typing.Union, types.UnionType):
+        return ", ".join(t for t in (constraint_text(a, key) for a in get_args(tp)) if t)
+    if origin in (tuple, list):
+        args = [a for a in get_args(tp) if a is not Ellipsis]
+        texts = [constraint_text(a, key) for a in args]
+        if texts and all(t == texts[0] for t in texts) and texts[0]:
+            return f"each {texts[0]}"
+        return ", ".join(f"[{i}] {t}" for i, t in enumerate(texts) if t)
+    return ""
 
 
 def parse_options(cls: type[O], table: Mapping[str, Any] | None, where: str) -> O:
@@ -47,6 +230,8 @@ def parse_options(cls: type[O], table: Mapping[str, Any] | None, where: str) -> 
     values = {k: coerce(hints[k], v, f"{where}.{k}") for k, v in table.items()}
     try:
         return cls(**values)
+    except OptionValueError as exc:
+        raise MissionError(f"{where}.{exc.key}" if where else exc.key, exc.reason) from None
     except ValueError as exc:
         raise MissionError(where, str(exc)) from None
     except TypeError as exc:  # a required key is missing
@@ -61,6 +246,8 @@ def coerce(tp: Any, value: Any, where: str) -> Any:
     origin = get_origin(tp)
     if tp is Any:
         return value
+    if origin is Annotated:  # constraints are checked when the Options instance is made
+        return coerce(get_args(tp)[0], value, where)
     if origin in (typing.Union, types.UnionType):
         args = get_args(tp)
         if value is None and type(None) in args:
@@ -115,7 +302,7 @@ def coerce(tp: Any, value: Any, where: str) -> Any:
 UNITS = {"m": "m", "mm": "mm", "um": "um", "s": "s", "ms": "ms", "deg": "deg", "rad": "rad",
          "px": "px", "hz": "Hz", "kg": "kg", "m2": "m^2", "m_s": "m/s", "m_s2": "m/s^2",
          "deg_s": "deg/s", "rad_s": "rad/s", "rad_s2": "rad/s^2", "rad_s3": "rad/s^3",
-         "fraction": "0..1", "prob": "0..1"}
+         "fraction": "0..1", "prob": "0..1", "pp": "percentage points"}
 """Unit of a field from how its name ends (``speed_m_s``: m/s), per the codebase's naming rule."""
 
 
@@ -128,21 +315,38 @@ class OptionDoc:
     unit: str
     default: str
     help: str
+    allowed: str = ""
+    """the declared constraints as a phrase ('> 0', 'in (0, 1]', 'each >= 0'), '' when none"""
 
 
 def option_docs(cls: type) -> list[OptionDoc]:
     """The init fields of an Options dataclass with type, unit, default and one line of meaning."""
-    hints = get_type_hints(cls)
+    hints = get_type_hints(cls, include_extras=True)
     docs = attribute_docstrings(cls)
     out = []
     for f in dataclasses.fields(cls):
         if not f.init:
             continue
         meaning = f.metadata.get("help") or docs.get(f.name, "")
-        out.append(OptionDoc(name=f.name, type=type_name(hints.get(f.name, Any)),
-                             unit=f.metadata.get("unit") or unit_of(f.name),
-                             default=_default_text(f), help=" ".join(meaning.split())))
+        tp = hints.get(f.name, Any)
+        out.append(OptionDoc(name=f.name, type=type_name(tp), unit=f.metadata.get("unit") or _unit_of_type(tp, f.name),
+                             default=_default_text(f), help=" ".join(meaning.split()),
+                             allowed=constraint_text(tp, f.name)))
     return out
+
+
+def _unit_of_type(tp: Any, name: str) -> str:
+    """A ``Unit`` declared anywhere in the annotation, else the unit the name ends with."""
+    if get_origin(tp) is Annotated:
+        units = [m.unit for m in get_args(tp)[1:] if isinstance(m, Unit)]
+        if units:
+            return units[0]
+    for arg in get_args(tp):
+        if get_origin(arg) is Annotated or get_args(arg):
+            unit = _unit_of_type(arg, "")
+            if unit:
+                return unit
+    return unit_of(name) if name else ""
 
 
 def unit_of(name: str) -> str:
@@ -153,6 +357,7 @@ def unit_of(name: str) -> str:
     return ""
 
 
+@functools.cache
 def attribute_docstrings(cls: type) -> dict[str, str]:
     """``{field: first paragraph of the string literal after it}`` over ``cls`` and its bases."""
     docs: dict[str, str] = {}
@@ -175,6 +380,8 @@ def type_name(tp: Any) -> str:
     if isinstance(tp, type) and get_origin(tp) is None:
         return "none" if tp is type(None) else tp.__name__
     origin = get_origin(tp)
+    if origin is Annotated:
+        return type_name(get_args(tp)[0])
     if origin in (typing.Union, types.UnionType):
         return " | ".join(type_name(a) for a in get_args(tp))
     if origin is Literal:

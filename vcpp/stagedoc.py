@@ -1,5 +1,6 @@
 """`vcpp stages [KIND [NAME]]`: the installed stages and their options, read from the Options
-dataclasses themselves (type, unit, default, attribute docstring), so the listing cannot drift."""
+dataclasses themselves (type, unit, default, allowed values, attribute docstring), so the
+listing cannot drift."""
 
 from __future__ import annotations
 
@@ -43,7 +44,8 @@ def _kind_overview(plugins, kind: str) -> str:
 
 
 def stage_text(entry, label: str) -> str:
-    """A stage's heading, summary, and one line per option (name, type, unit, default, meaning)."""
+    """A stage's heading, summary, and one line per option (name, type, unit, default, allowed
+    values, meaning)."""
     cls = entry.cls
     summary = (inspect.getdoc(cls) or "").split("\n\n")[0].replace("\n", " ")
     lines = [f"{label} '{entry.name}' (plugin {entry.plugin}): {summary}".rstrip(": ")]
@@ -53,6 +55,7 @@ def stage_text(entry, label: str) -> str:
     width = max((len(d.name) for d in docs), default=0)
     for d in docs:
         unit = f" [{d.unit}]" if d.unit else ""
-        lines.append(f"  {d.name:<{width}}  {d.type}{unit}, default {d.default}"
+        allowed = f", {d.allowed}" if d.allowed else ""
+        lines.append(f"  {d.name:<{width}}  {d.type}{unit}, default {d.default}{allowed}"
                      + (f": {d.help}" if d.help else ""))
     return "\n".join(lines)

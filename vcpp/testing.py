@@ -25,7 +25,7 @@ from vcpp.model.plan import Coverage
 from vcpp.model.requirement import Requirement
 from vcpp.model.scene import Scene
 from vcpp.model.viewpoints import Viewpoints
-from vcpp.options import parse_options
+from vcpp.options import option_docs, parse_options
 from vcpp.stages import HOME, CheckReport, CoverProblem, SamplingProblem, Selection, StageContext, realisable
 
 
@@ -41,6 +41,17 @@ def instantiate(cls: type, options: dict | None = None) -> Any:
     """The stage with ``options`` (default: its ``conformance_options``), parsed like a mission."""
     table = getattr(cls, "conformance_options", {}) if options is None else options
     return cls(parse_options(cls.Options, table, f"{cls.name}"))
+
+
+def check_options(cls: type) -> None:
+    """O1: every option has its one line of meaning (an attribute docstring or ``help``);
+    O2: an option that accepts none says what none means ('none: ...' or 'default: ...')."""
+    for doc in option_docs(cls.Options):
+        if not doc.help:
+            _fail("O1", cls, f"option '{doc.name}' has no meaning: write a docstring line under the field")
+        if "none" in doc.type.split(" | ") and not ("none" in doc.help.lower() or "default:" in doc.help):
+            _fail("O2", cls, f"option '{doc.name}' accepts none but its meaning does not say what none "
+                             "means ('(none: ...)' or '(default: ...)')")
 
 
 def context(seed: int = 0, mission_dir: Path | None = None) -> StageContext:

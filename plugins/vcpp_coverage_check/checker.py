@@ -9,7 +9,7 @@ from typing import ClassVar
 import numpy as np
 
 from vcpp.errors import InputFileError
-from vcpp.options import Options
+from vcpp.options import Annotated, Ge, Gt, Options
 from vcpp.stages import CheckReport, StageBase
 
 from vcpp_coverage_check.folder import read_plan_files
@@ -30,14 +30,10 @@ class CoverageChecker(StageBase):
 
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
-        tolerance_pp: float = 0.5
-        surface_tolerance_m: float | None = None
-
-        def __post_init__(self) -> None:
-            if self.tolerance_pp < 0:
-                raise ValueError(f"tolerance_pp: must be >= 0, got {self.tolerance_pp}")
-            if self.surface_tolerance_m is not None and self.surface_tolerance_m <= 0:
-                raise ValueError(f"surface_tolerance_m: must be positive, got {self.surface_tolerance_m}")
+        tolerance_pp: Annotated[float, Ge(0)] = 0.5
+        """largest accepted gap between the claimed and the re-counted covered ratio"""
+        surface_tolerance_m: Annotated[float, Gt(0)] | None = None
+        """farthest a patch sample point may lie from the written target surface (none: 1 mm or 0.1 % of the target's size, the larger)"""
 
     def check(self, subject: Path, plan_dir: Path | None, out_dir: Path, ctx) -> CheckReport:
         folder = Path(plan_dir) if plan_dir is not None else Path(subject)

@@ -10,7 +10,7 @@ import numpy as np
 import trimesh
 
 from vcpp.model.plan import Plan
-from vcpp.options import Options
+from vcpp.options import PLAIN_FILE_NAME, Annotated, Options
 from vcpp.stages import StageBase
 
 UNSEEN_RGB = (200, 30, 30)
@@ -26,11 +26,8 @@ class CoveragePlyExporter(StageBase):
 
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
-        filename: str = "coverage.ply"
-
-        def __post_init__(self) -> None:
-            if "/" in self.filename or "\\" in self.filename or self.filename in ("", ".", ".."):
-                raise ValueError(f"filename must be a plain file name, got {self.filename!r}")
+        filename: Annotated[str, PLAIN_FILE_NAME] = "coverage.ply"
+        """name of the PLY file written in the plan folder"""
 
     def export(self, plan: Plan, out_dir: Path) -> list[Path]:
         surface, counts = plan.patches.surface, plan.coverage.per_patch_count

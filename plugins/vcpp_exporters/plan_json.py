@@ -25,6 +25,7 @@ class PlanJsonExporter(StageBase):
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
         include_legs: bool = True
+        """write every flight/tool-path leg's points and duration into plan.json's route"""
 
     def export(self, plan: Plan, out_dir: Path) -> list[Path]:
         files = write_scene_files(plan.scene, plan.patches, out_dir)

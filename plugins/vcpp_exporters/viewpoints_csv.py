@@ -11,7 +11,7 @@ import numpy as np
 
 from vcpp.geo import LocalFrame
 from vcpp.model.plan import Plan
-from vcpp.options import Options
+from vcpp.options import PLAIN_FILE_NAME, Annotated, Options
 from vcpp.stages import StageBase
 from vcpp.planfile import viewpoint_id
 
@@ -24,11 +24,8 @@ class ViewpointsCsvExporter(StageBase):
 
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
-        filename: str = "viewpoints.csv"
-
-        def __post_init__(self) -> None:
-            if "/" in self.filename or "\\" in self.filename or self.filename in ("", ".", ".."):
-                raise ValueError(f"filename must be a plain file name, got {self.filename!r}")
+        filename: Annotated[str, PLAIN_FILE_NAME] = "viewpoints.csv"
+        """name of the CSV file written in the plan folder"""
 
     def export(self, plan: Plan, out_dir: Path) -> list[Path]:
         vps = plan.viewpoints

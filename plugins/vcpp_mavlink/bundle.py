@@ -9,7 +9,7 @@ import numpy as np
 
 from vcpp.geo import LocalFrame
 from vcpp.model.plan import Plan
-from vcpp.options import Options
+from vcpp.options import PLAIN_FILE_NAME, Annotated, Ge, Gt, Options
 from vcpp_mavlink.dialects import ItemSettings, sortie_items
 from vcpp_mavlink.flight import Sortie, extras_value, plan_frame
 from vcpp_mavlink.items import MissionItem
@@ -22,27 +22,31 @@ class FlightOptions(Options):
     platform's (``route.extras``); set them here to override."""
 
     firmware: Literal["ardupilot", "px4"] = "ardupilot"
+    """autopilot dialect of the mission items (ArduPilot Copter or PX4)"""
     gimbal: Literal["gimbal-manager", "mount-control"] = "gimbal-manager"
+    """gimbal command per shot: DO_GIMBAL_MANAGER_PITCHYAW (earth-frame yaw lock) or DO_MOUNT_CONTROL (ArduPilot only)"""
     shutter: Literal["digicam", "image-capture"] | None = None
+    """trigger per shot: DO_DIGICAM_CONTROL (ArduPilot only) or IMAGE_START_CAPTURE (none: digicam on ArduPilot, image-capture on PX4)"""
     end: Literal["rtl", "land"] = "rtl"
-    stem: str = "mission"
-    clearance_m: float | None = None
-    cruise_speed_m_s: float | None = None
-    hold_s: float | None = None
-    yaw_rate_deg_s: float | None = None
-    acceptance_radius_m: float = 0.5
+    """last item: return to launch (NAV_RTL) or land at home (NAV_LAND)"""
+    stem: Annotated[str, PLAIN_FILE_NAME] = "mission"
+    """start of every written file's name (mission_ardupilot.plan, mission.geojson ...)"""
+    clearance_m: Annotated[float, Ge(0)] | None = None
+    """least distance from any surface the exported flight is proven to keep (none: the platform's, from the plan)"""
+    cruise_speed_m_s: Annotated[float, Gt(0)] | None = None
+    """ground speed set by the mission's DO_CHANGE_SPEED after take-off (none: the platform's, from the plan)"""
+    hold_s: Annotated[float, Ge(0)] | None = None
+    """hold at each shot's waypoint, rounded up to whole seconds for ArduPilot (none: the platform's, from the plan)"""
+    yaw_rate_deg_s: Annotated[float, Gt(0)] | None = None
+    """turn rate of ArduPilot's CONDITION_YAW before each shot (none: the platform's, from the plan)"""
+    acceptance_radius_m: Annotated[float, Ge(0)] = 0.5
+    """distance from a waypoint at which the autopilot counts it as reached (NAV_WAYPOINT param 2)"""
 
     def __post_init__(self) -> None:
         if self.firmware == "px4" and self.gimbal == "mount-control":
             raise ValueError("gimbal: PX4 missions use 'gimbal-manager' (DO_GIMBAL_MANAGER_PITCHYAW)")
         if self.firmware == "px4" and self.shutter == "digicam":
             raise ValueError("shutter: PX4 missions use 'image-capture' (IMAGE_START_CAPTURE)")
-        for key in ("clearance_m", "cruise_speed_m_s", "hold_s", "yaw_rate_deg_s"):
-            v = getattr(self, key)
-            if v is not None and v < 0 or (key in ("cruise_speed_m_s", "yaw_rate_deg_s") and v == 0):
-                raise ValueError(f"{key}: must be positive, got {v}")
-        if not self.stem or "/" in self.stem:
-            raise ValueError(f"stem: must be a plain file name, got {self.stem!r}")
 
 
 @dataclass(frozen=True)

@@ -13,7 +13,7 @@ import numpy as np
 
 from vcpp.errors import InputFileError
 from vcpp.geo import LocalFrame
-from vcpp.options import Options
+from vcpp.options import Annotated, Ge, Options
 from vcpp.planfile import read_plan_dir
 from vcpp.stages import CheckReport, StageBase
 from vcpp_mavlink import items as it
@@ -34,11 +34,8 @@ class ClearanceChecker(StageBase):
 
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
-        clearance_m: float | None = None  # default: the platform's, as recorded in the plan
-
-        def __post_init__(self) -> None:
-            if self.clearance_m is not None and self.clearance_m < 0:
-                raise ValueError(f"clearance_m: must be >= 0, got {self.clearance_m}")
+        clearance_m: Annotated[float, Ge(0)] | None = None
+        """least distance from any surface every flown segment must keep (none: the platform's, as recorded in the plan)"""
 
     def check(self, subject: Path, plan_dir: Path | None, out_dir: Path, ctx) -> CheckReport:
         subject = Path(subject)

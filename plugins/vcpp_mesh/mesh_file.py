@@ -31,8 +31,11 @@ class MeshTarget(StageBase):
     @dataclass(frozen=True, kw_only=True)
     class Options(Placement):
         file: str
+        """mesh file trimesh reads (OBJ, PLY, STL, glTF/GLB, OFF ...); a relative path starts at the mission file's folder"""
         ground: bool = True
+        """add a ground plane at ground_z_m that occludes and bounds the airspace"""
         ground_z_m: float = 0.0
+        """height of the ground plane (and where on_ground rests the mesh)"""
 
     def build(self, ctx: StageContext) -> Scene:
         o = self.options

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 import trimesh
 
-from vcpp.options import Options
+from vcpp.options import Annotated, Gt, Options
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -17,19 +17,18 @@ class Placement(Options):
     point at ``ground_z_m`` and ``center_xy`` centres the footprint on ``translate_m``.
     Declared once: the mesh target's options extend it."""
 
-    scale: float | tuple[float, float, float] = 1.0
-    height_m: float | None = None
+    scale: Annotated[float, Gt(0)] | tuple[Annotated[float, Gt(0)], Annotated[float, Gt(0)], Annotated[float, Gt(0)]] = 1.0
+    """factor from file units to metres, one for all axes or one per x, y, z (ignored when height_m is set)"""
+    height_m: Annotated[float, Gt(0)] | None = None
+    """rescale uniformly so the mesh is this tall after rotation (none: use scale)"""
     rotate_deg: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    """rotations about the x, y, z axes, applied in that order before scaling (e.g. [90, 0, 0] for a Y-up file)"""
     translate_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    """shift in local (east, north, up) metres, applied after scaling and rotating"""
     on_ground: bool = True
+    """move the mesh vertically so its lowest point rests on the ground (ground_z_m, when ground is true)"""
     center_xy: bool = True
-
-    def __post_init__(self) -> None:
-        scales = np.atleast_1d(self.scale)
-        if np.any(scales <= 0):
-            raise ValueError(f"scale must be positive, got {self.scale}")
-        if self.height_m is not None and self.height_m <= 0:
-            raise ValueError(f"height_m must be positive, got {self.height_m}")
+    """centre the footprint's bounding box on translate_m's (east, north)"""
 
 
 def place(mesh: trimesh.Trimesh, p: Placement, ground_z_m: float | None) -> trimesh.Trimesh:

@@ -10,7 +10,7 @@ import trimesh
 
 from vcpp.errors import StageError
 from vcpp.model.scene import Scene
-from vcpp.options import Options, coerce
+from vcpp.options import Annotated, Ge, Gt, MinLen, Options, coerce
 from vcpp.stages import StageBase, StageContext
 
 
@@ -65,7 +65,7 @@ class BoxTarget(StageBase):
 
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
-        size_m: tuple[float, float, float] = (20.0, 30.0, 15.0)
+        size_m: tuple[Annotated[float, Gt(0)], Annotated[float, Gt(0)], Annotated[float, Gt(0)]] = (20.0, 30.0, 15.0)
         """box length (east), width (north) and height"""
         center_xy_m: tuple[float, float] = (0.0, 0.0)
         """centre of the box's footprint, local (east, north)"""
@@ -76,9 +76,7 @@ class BoxTarget(StageBase):
         ground: bool = True
         """a ground plane at z = 0 that occludes and bounds the airspace"""
 
-        def __post_init__(self) -> None:
-            if min(self.size_m) <= 0:
-                raise ValueError(f"size_m must be positive, got {list(self.size_m)}")
+        def __post_init__(self) -> None:  # the obstacle tables' keys and values
             parse_boxes(self.obstacles, "obstacles")
 
     def build(self, ctx: StageContext) -> Scene:
@@ -94,18 +92,21 @@ class CylinderTarget(StageBase):
 
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
-        radius_m: float = 5.0
-        height_m: float = 20.0
-        sections: int = 48
+        radius_m: Annotated[float, Gt(0)] = 5.0
+        """radius of the cylinder"""
+        height_m: Annotated[float, Gt(0)] = 20.0
+        """height of the cylinder, standing on z = 0"""
+        sections: Annotated[int, Ge(3)] = 48
+        """facets around the circumference (the mantle is a prism with this many sides)"""
         center_xy_m: tuple[float, float] = (0.0, 0.0)
+        """centre of the footprint, local (east, north)"""
         obstacles: tuple[Mapping[str, Any], ...] = ()
+        """boxes around it that occlude and must be avoided: tables with size_m, center_xy_m, base_z_m, yaw_deg"""
         ground: bool = True
+        """a ground plane at z = 0 that occludes and bounds the airspace"""
 
-        def __post_init__(self) -> None:
-            if self.radius_m <= 0 or self.height_m <= 0:
-                raise ValueError("radius_m and height_m must be positive")
-            if self.sections < 3:
-                raise ValueError(f"sections must be >= 3, got {self.sections}")
+        def __post_init__(self) -> None:  # the obstacle tables' keys and values
+            parse_boxes(self.obstacles, "obstacles")
 
     def build(self, ctx: StageContext) -> Scene:
         o = self.options
@@ -121,14 +122,15 @@ class BoxesTarget(StageBase):
 
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
-        boxes: tuple[Mapping[str, Any], ...] = (
+        boxes: Annotated[tuple[Mapping[str, Any], ...], MinLen(1)] = (
             {"size_m": [30, 20, 12]}, {"size_m": [12, 12, 30], "center_xy_m": [8, 0]})
+        """the boxes merged into one solid: tables with size_m, center_xy_m, base_z_m, yaw_deg"""
         obstacles: tuple[Mapping[str, Any], ...] = ()
+        """boxes around it that occlude and must be avoided: tables with size_m, center_xy_m, base_z_m, yaw_deg"""
         ground: bool = True
+        """a ground plane at z = 0 that occludes and bounds the airspace"""
 
-        def __post_init__(self) -> None:
-            if not self.boxes:
-                raise ValueError("boxes: give at least one box")
+        def __post_init__(self) -> None:  # the box tables' keys and values
             parse_boxes(self.boxes, "boxes")
             parse_boxes(self.obstacles, "obstacles")
 

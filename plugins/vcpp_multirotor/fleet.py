@@ -14,6 +14,7 @@ import numpy as np
 from vcpp.errors import StageError
 from vcpp.model.scene import Scene
 from vcpp.model.viewpoints import Viewpoints
+from vcpp.options import Annotated, Ge
 from vcpp.stages import HOME, Leg, Route, Selection, StageContext
 
 from vcpp_algorithms.tour import nearest_neighbour_2opt
@@ -29,20 +30,20 @@ class FleetOptions(MultirotorOptions):
     also the airspace's home), at least ``separation_m`` apart at all times; a battery swap at
     home takes ``swap_s``."""
 
-    vehicles: int = 1
+    vehicles: Annotated[int, Ge(1)] = 1
+    """number of multicopters sharing the viewpoints"""
     homes_m: tuple[Point3, ...] = ()
-    separation_m: float = 10.0
-    swap_s: float = 60.0
+    """take-off point of each vehicle, local (east, north, up) metres; the first is also the airspace's home (empty: one vehicle from home_m)"""
+    separation_m: Annotated[float, Ge(0)] = 10.0
+    """least distance kept between any two vehicles at all times (start times are staggered for it)"""
+    swap_s: Annotated[float, Ge(0)] = 60.0
+    """time on the ground at home to swap a battery between two sorties"""
 
-    def __post_init__(self) -> None:
+    def __post_init__(self) -> None:  # checks across fields
         super().__post_init__()
-        if self.vehicles < 1:
-            raise ValueError(f"vehicles: must be >= 1, got {self.vehicles}")
         if self.vehicles > 1 and len(self.homes_m) != self.vehicles:
             raise ValueError(f"homes_m: {self.vehicles} vehicles need {self.vehicles} take-off points, "
                              f"got {len(self.homes_m)}")
-        if self.separation_m < 0 or self.swap_s < 0:
-            raise ValueError("separation_m, swap_s: must be >= 0")
         homes = np.array(self.homes_m, float).reshape(-1, 3)
         for a, b in itertools.combinations(range(len(homes)), 2):
             if np.linalg.norm(homes[a] - homes[b]) < self.separation_m:

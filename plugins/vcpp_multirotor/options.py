@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from vcpp.options import Options
+from vcpp.options import Annotated, Ge, Gt, Interval, LatLonDeg, MinLen, Options
 from vcpp_multirotor.timing import ARDUCOPTER
 
-Pairs = tuple[tuple[float, float], ...]
+Pairs = Annotated[tuple[tuple[float, float], ...], MinLen(3)]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -25,85 +25,66 @@ class MultirotorOptions(Options):
 
     home_m: tuple[float, float, float] | None = None
     """take-off and landing point, local (east, north, up) metres (default: 10 m + clearance beyond the scene's south-west corner, on the ground)"""
-    home_latlon_deg: tuple[float, float] | None = None
+    home_latlon_deg: LatLonDeg | None = None
     """take-off point as (lat, lon) degrees instead of home_m"""
-    cruise_speed_m_s: float = 5.0
+    cruise_speed_m_s: Annotated[float, Gt(0)] = 5.0
     """horizontal flight speed"""
-    climb_speed_m_s: float = 2.5
+    climb_speed_m_s: Annotated[float, Gt(0)] = 2.5
     """vertical speed going up"""
-    descent_speed_m_s: float = 1.5
+    descent_speed_m_s: Annotated[float, Gt(0)] = 1.5
     """vertical speed going down"""
-    yaw_rate_deg_s: float = 45.0
+    yaw_rate_deg_s: Annotated[float, Gt(0)] = 45.0
     """turn rate between headings"""
-    hover_s: float = 2.0
+    hover_s: Annotated[float, Ge(0)] = 2.0
     """settle time per shot (the thesis's omega_0)"""
-    min_altitude_m: float = 2.0
+    min_altitude_m: Annotated[float, Ge(0)] = 2.0
     """lowest camera altitude above the scene's ground"""
     max_altitude_m: float = 120.0
     """highest altitude above the scene's ground"""
     takeoff_altitude_m: float | None = None
     """altitude climbed to before leaving home (default: max(min_altitude_m, 2 x clearance_m, 5 m))"""
-    clearance_m: float = 2.0
+    clearance_m: Annotated[float, Ge(0)] = 2.0
     """least distance from any surface for candidates and legs"""
     geofence_m: Pairs | None = None
     """polygon of local (east, north) metres the vehicle must stay inside (none: no fence)"""
     geofence_latlon_deg: Pairs | None = None
     """the geofence as (lat, lon) degrees instead of geofence_m"""
-    battery_s: float | None = None
+    battery_s: Annotated[float, Gt(0)] | None = None
     """flight time one battery allows; longer tours are split into sorties (none: one sortie)"""
-    battery_reserve: float = 0.2
+    battery_reserve: Annotated[float, Interval(ge=0, lt=1)] = 0.2
     """share of battery_s a sortie keeps unused (its planned flown time is at most battery_s x (1 - reserve))"""
-    roadmap_step_m: float | None = None
+    roadmap_step_m: Annotated[float, Gt(0)] | None = None
     """lattice spacing of the detour roadmap (default: max(clearance, scene extent / 40, 1 m))"""
-    accel_m_s2: float = ARDUCOPTER["accel_m_s2"]
+    accel_m_s2: Annotated[float, Gt(0)] = ARDUCOPTER["accel_m_s2"]
     """horizontal acceleration limit of the autopilot (ArduPilot WPNAV_ACCEL)"""
-    accel_z_m_s2: float = ARDUCOPTER["accel_z_m_s2"]
+    accel_z_m_s2: Annotated[float, Gt(0)] = ARDUCOPTER["accel_z_m_s2"]
     """vertical acceleration limit (ArduPilot WPNAV_ACCEL_Z)"""
-    jerk_m_s3: float = ARDUCOPTER["jerk_m_s3"]
+    jerk_m_s3: Annotated[float, Gt(0)] = ARDUCOPTER["jerk_m_s3"]
     """jerk limit of the S-curves (ArduPilot WPNAV_JERK)"""
-    yaw_accel_deg_s2: float = ARDUCOPTER["yaw_accel_deg_s2"]
+    yaw_accel_deg_s2: Annotated[float, Gt(0)] = ARDUCOPTER["yaw_accel_deg_s2"]
     """yaw acceleration limit (ArduPilot ATC_ACCEL_Y_MAX)"""
-    land_speed_m_s: float = ARDUCOPTER["land_speed_m_s"]
+    land_speed_m_s: Annotated[float, Gt(0)] = ARDUCOPTER["land_speed_m_s"]
     """final descent speed below land_alt_low_m (ArduPilot LAND_SPEED)"""
-    land_alt_low_m: float = ARDUCOPTER["land_alt_low_m"]
+    land_alt_low_m: Annotated[float, Ge(0)] = ARDUCOPTER["land_alt_low_m"]
     """height above home below which the landing slows to land_speed_m_s (ArduPilot LAND_ALT_LOW)"""
-    rtl_loiter_s: float = ARDUCOPTER["rtl_loiter_s"]
+    rtl_loiter_s: Annotated[float, Ge(0)] = ARDUCOPTER["rtl_loiter_s"]
     """hover above home before the landing (ArduPilot RTL_LOIT_TIME)"""
-    wind_m_s: float = 0.0
+    wind_m_s: Annotated[float, Ge(0)] = 0.0
     """steady head wind assumed on every leg (slows the horizontal speed; a time margin)"""
-    position_error_m: float = 0.5
+    position_error_m: Annotated[float, Ge(0)] = 0.5
     """how far the vehicle may stray from the planned path (GNSS, tracking); added to the clearance"""
 
-    def __post_init__(self) -> None:
-        for key in ("cruise_speed_m_s", "climb_speed_m_s", "descent_speed_m_s", "yaw_rate_deg_s", "accel_m_s2",
-                    "accel_z_m_s2", "jerk_m_s3", "yaw_accel_deg_s2", "land_speed_m_s"):
-            if getattr(self, key) <= 0:
-                raise ValueError(f"{key}: must be positive, got {getattr(self, key)}")
-        if self.hover_s < 0 or self.clearance_m < 0:
-            raise ValueError("hover_s, clearance_m: must be >= 0")
-        for key in ("land_alt_low_m", "rtl_loiter_s", "wind_m_s", "position_error_m"):
-            if getattr(self, key) < 0:
-                raise ValueError(f"{key}: must be >= 0, got {getattr(self, key)}")
+    def __post_init__(self) -> None:  # checks across fields (each field's range is declared)
         if self.wind_m_s >= self.cruise_speed_m_s:
             raise ValueError(f"wind_m_s: a head wind of {self.wind_m_s:g} m/s stops a vehicle cruising at "
                              f"{self.cruise_speed_m_s:g} m/s")
-        if not 0 <= self.battery_reserve < 1:
-            raise ValueError(f"battery_reserve: a fraction in [0, 1), got {self.battery_reserve}")
-        if self.min_altitude_m < 0 or self.min_altitude_m >= self.max_altitude_m:
-            raise ValueError(f"min_altitude_m: must be >= 0 and below max_altitude_m "
+        if self.min_altitude_m >= self.max_altitude_m:
+            raise ValueError(f"min_altitude_m: must be below max_altitude_m "
                              f"({self.min_altitude_m} vs {self.max_altitude_m})")
         if self.home_m is not None and self.home_latlon_deg is not None:
             raise ValueError("home_m: give home_m or home_latlon_deg, not both")
         if self.geofence_m is not None and self.geofence_latlon_deg is not None:
             raise ValueError("geofence_m: give geofence_m or geofence_latlon_deg, not both")
-        for key in ("geofence_m", "geofence_latlon_deg"):
-            fence = getattr(self, key)
-            if fence is not None and len(fence) < 3:
-                raise ValueError(f"{key}: a polygon needs at least 3 vertices, got {len(fence)}")
-        if self.battery_s is not None and self.battery_s <= 0:
-            raise ValueError(f"battery_s: must be positive, got {self.battery_s}")
         if self.takeoff_altitude_m is not None and not (
                 self.min_altitude_m <= self.takeoff_altitude_m <= self.max_altitude_m):
             raise ValueError("takeoff_altitude_m: must lie within [min_altitude_m, max_altitude_m]")
-        if self.roadmap_step_m is not None and self.roadmap_step_m <= 0:
-            raise ValueError(f"roadmap_step_m: must be positive, got {self.roadmap_step_m}")

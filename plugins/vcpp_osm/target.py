@@ -11,7 +11,7 @@ from shapely.geometry import Polygon
 
 from vcpp.errors import InputFileError
 from vcpp.model.scene import GeoOrigin, Scene
-from vcpp.options import Options
+from vcpp.options import Annotated, Check, Ge, Gt, LatLonDeg, Options
 from vcpp.stages.base import StageBase, StageContext
 from vcpp_osm.footprints_geojson import ATTRIBUTION, footprints_collection
 from vcpp_osm.group import target_meshes
@@ -49,51 +49,49 @@ class OsmTarget(StageBase):
 
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
-        file: str
+        file: Annotated[str, Check(str.strip, "the name of an OSM/Overpass/GeoJSON file")]
+        """map file: OSM XML (.osm), PBF (.osm.pbf), Overpass JSON or GeoJSON footprints; a relative path starts at the mission file's folder"""
         format: Literal["auto", "xml", "pbf", "json"] = "auto"
-        targets: tuple[str, ...] = ()  # "way/123", "relation/456" or a name tag
-        point_latlon_deg: tuple[float, float] | None = None
-        radius_m: float = 0.0
-        area_latlon_deg: tuple[tuple[float, float], ...] = ()  # polygon: [[lat, lon], ...]
-        bbox_latlon_deg: tuple[float, float, float, float] | None = None  # [south, west, north, east]
-        obstacle_margin_m: float = 30.0
-        level_height_m: float = 3.0
-        default_height_m: float = 10.0
-        max_height_m: float = 1000.0
-        min_area_m2: float = 1.0
+        """how to read file ("auto": from its name: .pbf, .json/.geojson, else OSM XML)"""
+        targets: tuple[Annotated[str, Check(str.strip, "an OSM id, URL or name")], ...] = ()
+        """buildings to inspect: OSM ids ("way/123", "relation/456"), openstreetmap.org URLs or name tags (none of targets, point, area: every building in the file)"""
+        point_latlon_deg: LatLonDeg | None = None
+        """every building within radius_m of this [lat, lon] is a target (none: no point)"""
+        radius_m: Annotated[float, Ge(0)] = 0.0
+        """distance from point_latlon_deg to a building's footprint that makes it a target (0: the footprints containing the point)"""
+        area_latlon_deg: Annotated[tuple[LatLonDeg, ...], Check(lambda a: len(a) == 0 or len(a) >= 3,
+                                                                 "empty or a polygon of at least 3 [lat, lon] points")] = ()
+        """every building with a point inside this polygon of [lat, lon] is a target (empty: no area)"""
+        bbox_latlon_deg: Annotated[tuple[float, float, float, float], Check(
+            lambda b: -90 <= b[0] < b[2] <= 90 and -180 <= b[1] < b[3] <= 180,
+            "[south, west, north, east] in degrees")] | None = None
+        """the target area as a box [south, west, north, east] instead of area_latlon_deg (none: no box)"""
+        obstacle_margin_m: Annotated[float, Ge(0)] = 30.0
+        """every other building within this distance of a target is modelled as an obstacle"""
+        level_height_m: Annotated[float, Gt(0)] = 3.0
+        """height of one storey, for buildings tagged only with building:levels"""
+        default_height_m: Annotated[float, Gt(0)] = 10.0
+        """height of a building with no height or levels tag"""
+        max_height_m: Annotated[float, Gt(0)] = 1000.0
+        """tagged heights above this are implausible: ignored with a warning"""
+        min_area_m2: Annotated[float, Ge(0)] = 1.0
+        """footprints, pieces and holes smaller than this are dropped"""
         use_parts: bool = True
-        merge_touching: bool = True  # touching targets become one solid without shared walls
-        origin_latlon_deg: tuple[float, float] | None = None  # default: centre of the targets
-        ground_alt_m: float = 0.0  # height of the ground (z = 0) at the origin
+        """model a building's building:part objects (their own heights) instead of its outline"""
+        merge_touching: bool = True
+        """touching targets become one solid without the walls they share"""
+        origin_latlon_deg: LatLonDeg | None = None
+        """[lat, lon] of the local frame's origin (none: the centre of the targets)"""
+        ground_alt_m: float = 0.0
+        """altitude of the ground (z = 0) at the origin, above alt_ref"""
         alt_ref: Literal["ellipsoid", "amsl"] = "ellipsoid"
+        """what ground_alt_m is measured from: the WGS84 ellipsoid or mean sea level"""
 
         def __post_init__(self) -> None:
-            if not self.file.strip():
-                raise ValueError("file: must name an OSM/Overpass/GeoJSON file")
-            for key in ("level_height_m", "default_height_m", "max_height_m"):
-                if not getattr(self, key) > 0:
-                    raise ValueError(f"{key}: must be > 0, got {getattr(self, key)}")
             if self.default_height_m > self.max_height_m:
                 raise ValueError(f"default_height_m: {self.default_height_m} exceeds max_height_m {self.max_height_m}")
-            for key in ("radius_m", "obstacle_margin_m", "min_area_m2"):
-                if getattr(self, key) < 0:
-                    raise ValueError(f"{key}: must be >= 0, got {getattr(self, key)}")
-            for key in ("point_latlon_deg", "origin_latlon_deg"):
-                ll = getattr(self, key)
-                if ll is not None and not (abs(ll[0]) <= 90 and abs(ll[1]) <= 180):
-                    raise ValueError(f"{key}: [{ll[0]}, {ll[1]}] is not a latitude, longitude in degrees")
-            if any(not t.strip() for t in self.targets):
-                raise ValueError("targets: an entry is empty")
             if self.area_latlon_deg and self.bbox_latlon_deg is not None:
                 raise ValueError("area_latlon_deg: give either area_latlon_deg or bbox_latlon_deg, not both")
-            if self.area_latlon_deg and len(self.area_latlon_deg) < 3:
-                raise ValueError(f"area_latlon_deg: a polygon needs at least 3 [lat, lon] points, got {len(self.area_latlon_deg)}")
-            for ll in self.area_latlon_deg:
-                if not (abs(ll[0]) <= 90 and abs(ll[1]) <= 180):
-                    raise ValueError(f"area_latlon_deg: [{ll[0]}, {ll[1]}] is not a latitude, longitude in degrees")
-            b = self.bbox_latlon_deg
-            if b is not None and not (-90 <= b[0] < b[2] <= 90 and -180 <= b[1] < b[3] <= 180):
-                raise ValueError(f"bbox_latlon_deg: {list(b)} is not [south, west, north, east] in degrees")
 
         def area_lonlat(self) -> tuple[tuple[float, float], ...]:
             """The target area as a (lon, lat) ring, or () when none is given."""

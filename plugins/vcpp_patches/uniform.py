@@ -12,7 +12,7 @@ import trimesh
 from vcpp.errors import StageError
 from vcpp.model.patches import Patches, PatchSurface
 from vcpp.model.scene import Scene
-from vcpp.options import Options
+from vcpp.options import Annotated, Ge, Gt, Interval, Options
 from vcpp.stages import StageBase, StageContext
 
 from vcpp_patches.enclosed import enclosed_pieces
@@ -41,26 +41,22 @@ class UniformPatcher(StageBase):
 
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
-        edge_m: float | None = None
-        """patch size as the edge of an equilateral triangle of the patch area (overrides target_patches)"""
-        target_patches: int | None = 1500
+        edge_m: Annotated[float, Gt(0)] | None = None
+        """patch size as the edge of an equilateral triangle of the patch area, overriding target_patches (none: from target_patches)"""
+        target_patches: Annotated[int, Ge(1)] | None = 1500
         """about this many patches over all target parts, counted after the left-out surface"""
-        feature_deg: float = 30.0
+        feature_deg: Annotated[float, Interval(gt=0, lt=180)] = 30.0
         """edges bending more than this dihedral angle bound smooth regions; no patch crosses one"""
         include_downward: bool = False
         """keep faces that point at the ground"""
-        downward_deg: float = 30.0
+        downward_deg: Annotated[float, Interval(ge=0, le=180)] = 30.0
         """faces within this angle of straight down count as pointing at the ground"""
         drop_enclosed: bool = True
         """leave out surface pressed against or inside another closed solid or shell (party walls, inner shells)"""
 
         def __post_init__(self) -> None:
-            if self.edge_m is not None and self.edge_m <= 0:
-                raise ValueError(f"edge_m must be positive, got {self.edge_m}")
-            if self.target_patches is not None and self.target_patches < 1:
-                raise ValueError(f"target_patches must be >= 1, got {self.target_patches}")
-            if not 0.0 < self.feature_deg < 180.0:
-                raise ValueError(f"feature_deg must be in (0, 180), got {self.feature_deg}")
+            if self.edge_m is None and self.target_patches is None:
+                raise ValueError("target_patches: give edge_m or target_patches for the patch size")
 
     def patch(self, scene: Scene, ctx: StageContext) -> Patches:
         o = self.options

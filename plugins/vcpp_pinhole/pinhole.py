@@ -13,7 +13,7 @@ from vcpp.model.camera import Camera
 from vcpp.model.patches import Patches
 from vcpp.model.scene import Scene
 from vcpp.model.viewpoints import Viewpoints
-from vcpp.options import Options
+from vcpp.options import Annotated, Ge, Options
 from vcpp.stages import StageBase, StageContext
 
 from vcpp_pinhole.frustum import frustum_pairs
@@ -46,12 +46,8 @@ class PinholeVisibility(StageBase):
         """cast rays so that a patch hidden behind a surface is not seen"""
         backend: Literal["jit", "numpy"] = "jit"
         """compiled (numba) kernels or the plain-numpy reference"""
-        chunk_pairs: int = 4_000_000
+        chunk_pairs: Annotated[int, Ge(1000)] = 4_000_000
         """viewpoint-point pairs held at once (bounds memory use): found by the jit scan, tested by numpy"""
-
-        def __post_init__(self) -> None:
-            if self.chunk_pairs < 1000:
-                raise ValueError(f"chunk_pairs must be >= 1000, got {self.chunk_pairs}")
 
     def __init__(self, options: Options | None = None) -> None:
         super().__init__(options)

@@ -8,7 +8,7 @@ from typing import ClassVar
 import numpy as np
 
 from vcpp.model.viewpoints import Viewpoints
-from vcpp.options import Options
+from vcpp.options import Annotated, Ge, Gt, Options
 from vcpp.stages import SamplingProblem, StageBase, StageContext
 
 
@@ -21,20 +21,12 @@ class OffsetSampler(StageBase):
 
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
-        distance_m: float | None = None
+        distance_m: Annotated[float, Gt(0)] | None = None
         """distance from the patch along its normal (default: middle of the camera's depth range)"""
-        max_candidates: int | None = None
+        max_candidates: Annotated[int, Ge(1)] | None = None
         """at most this many candidates, for a random subset of patches (none: one per patch)"""
-        rounds: int = 1
+        rounds: Annotated[int, Ge(1)] = 1
         """sampling rounds; later rounds aim at patches seen by few candidates so far"""
-
-        def __post_init__(self) -> None:
-            if self.distance_m is not None and self.distance_m <= 0:
-                raise ValueError(f"distance_m must be positive, got {self.distance_m}")
-            if self.max_candidates is not None and self.max_candidates < 1:
-                raise ValueError(f"max_candidates must be >= 1, got {self.max_candidates}")
-            if self.rounds < 1:
-                raise ValueError(f"rounds must be >= 1, got {self.rounds}")
 
     def sample(self, problem: SamplingProblem, ctx: StageContext) -> Viewpoints:
         cam = problem.camera

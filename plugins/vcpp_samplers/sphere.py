@@ -9,7 +9,7 @@ from typing import ClassVar
 import numpy as np
 
 from vcpp.model.viewpoints import Viewpoints
-from vcpp.options import Options
+from vcpp.options import Annotated, Ge, Gt, Options
 from vcpp.stages import SamplingProblem, StageBase, StageContext
 
 
@@ -32,14 +32,10 @@ class SphereSampler(StageBase):
 
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
-        count: int = 500
-        radius_m: float | None = None
-
-        def __post_init__(self) -> None:
-            if self.count < 1:
-                raise ValueError(f"count must be >= 1, got {self.count}")
-            if self.radius_m is not None and self.radius_m <= 0:
-                raise ValueError(f"radius_m must be positive, got {self.radius_m}")
+        count: Annotated[int, Ge(1)] = 500
+        """points on the sphere before the inadmissible ones are dropped"""
+        radius_m: Annotated[float, Gt(0)] | None = None
+        """sphere radius around the bounding box's centre (none: bounding radius + half the middle of the camera's depth range)"""
 
     def sample(self, problem: SamplingProblem, ctx: StageContext) -> Viewpoints:
         lo, hi = problem.scene.target.bounds

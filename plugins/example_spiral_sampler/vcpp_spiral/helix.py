@@ -9,7 +9,7 @@ from typing import ClassVar
 import numpy as np
 
 from vcpp.model.viewpoints import Viewpoints
-from vcpp.options import Options
+from vcpp.options import Annotated, Ge, Gt, Interval, Options
 from vcpp.stages import SamplingProblem, StageBase, StageContext
 
 
@@ -23,16 +23,14 @@ class SpiralSampler(StageBase):
 
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
-        count: int = 300
-        turns: float = 4.0
-        standoff_m: float | None = None
-        tilt_deg: float = 15.0
-
-        def __post_init__(self) -> None:
-            if self.count < 1:
-                raise ValueError(f"count must be >= 1, got {self.count}")
-            if self.turns <= 0:
-                raise ValueError(f"turns must be positive, got {self.turns}")
+        count: Annotated[int, Ge(1)] = 300
+        """points on the helix before the inadmissible ones are dropped"""
+        turns: Annotated[float, Gt(0)] = 4.0
+        """full turns of the helix from bottom to top"""
+        standoff_m: Annotated[float, Gt(0)] | None = None
+        """distance outside the target's bounding circle (none: middle of the camera's depth range)"""
+        tilt_deg: Annotated[float, Interval(ge=-90, le=90)] = 15.0
+        """camera tilt below the horizontal (negative: looking up)"""
 
     def sample(self, problem: SamplingProblem, ctx: StageContext) -> Viewpoints:
         lo, hi = problem.scene.target.bounds

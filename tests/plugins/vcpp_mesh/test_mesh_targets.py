@@ -41,7 +41,7 @@ def test_bad_files(tmp_path):
     bad.write_bytes(b"ply\nformat binary_little_endian 1.0\nelement vertex 99\n")
     with pytest.raises(InputFileError, match="bad.ply"):
         instantiate(MeshTarget, {"file": str(bad)}).build(context())
-    with pytest.raises(MissionError, match="scale must be positive"):
+    with pytest.raises(MissionError, match=r"mesh.scale: must be > 0, got -1.0"):
         instantiate(MeshTarget, {"file": "x.ply", "scale": -1.0})
 
 

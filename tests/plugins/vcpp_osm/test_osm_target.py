@@ -133,9 +133,9 @@ def test_point_with_no_building_near_is_a_mission_error(osm_files):
 @pytest.mark.parametrize("table, message", [
     ({"level_height_m": 0.0}, "level_height_m: must be > 0"),
     ({"radius_m": -1.0}, "radius_m: must be >= 0"),
-    ({"point_latlon_deg": [95.0, 24.0]}, "point_latlon_deg: \\[95.0, 24.0\\] is not a latitude"),
+    ({"point_latlon_deg": [95.0, 24.0]}, "point_latlon_deg\\[0\\]: must be in \\[-90, 90\\] deg, got 95.0"),
     ({"default_height_m": 2000.0}, "default_height_m: 2000.0 exceeds max_height_m"),
-    ({"targets": [""]}, "targets: an entry is empty"),
+    ({"targets": [""]}, "targets\\[0\\]: must be an OSM id, URL or name, got ''"),
     ({"colour": "red"}, "unknown key 'colour'"),
 ])
 def test_impossible_options_are_rejected(table, message):

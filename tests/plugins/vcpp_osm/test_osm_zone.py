@@ -63,8 +63,8 @@ def test_area_polygon_and_bbox_select_the_same_buildings(osm_files):
 
 
 @pytest.mark.parametrize("table, message", [
-    ({"bbox_latlon_deg": [60.2, 24.9, 60.1, 25.0]}, "bbox_latlon_deg: [60.2, 24.9, 60.1, 25.0] is not [south, west"),
-    ({"area_latlon_deg": [[60.1, 24.9], [60.2, 24.9]]}, "area_latlon_deg: a polygon needs at least 3"),
+    ({"bbox_latlon_deg": [60.2, 24.9, 60.1, 25.0]}, "bbox_latlon_deg: must be [south, west, north, east] in degrees, got "),
+    ({"area_latlon_deg": [[60.1, 24.9], [60.2, 24.9]]}, "area_latlon_deg: must be empty or a polygon of at least 3"),
     ({"area_latlon_deg": [[60.1, 24.9], [60.2, 24.9], [60.2, 25.0]], "bbox_latlon_deg": [60.1, 24.9, 60.2, 25.0]},
      "give either area_latlon_deg or bbox_latlon_deg"),
 ])

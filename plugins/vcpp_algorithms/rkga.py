@@ -24,13 +24,18 @@ from typing import Callable, Literal
 
 import numpy as np
 
-from vcpp.options import Options
+from vcpp.options import Annotated, Ge, Gt, Interval, Options
 from vcpp.progress import current
 
 Fitness = Callable[[np.ndarray], "np.ndarray | tuple[np.ndarray, np.ndarray]"]
 """(m, n_genes) float keys -> (m,) float costs, or (costs, replacement keys)."""
 
 StopReason = Literal["generations", "stall", "time", "target"]
+
+StallGenerations = Annotated[int, Ge(1)] | None
+"""The type of ``stall_generations``, for a solver that changes its default (keeps the range)."""
+TimeLimit = Annotated[float, Gt(0)] | None
+"""The type of ``time_limit_s``, for a solver that changes its default (keeps the range)."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -39,33 +44,24 @@ class GaParameters(Options):
     solver's ``Options`` extend this table (a solver may change a default, e.g. stop on a stall).
     Defaults are the thesis's (ch. 4: 2,000 chromosomes, 240 generations, mutants 0.3, crossover 0.7)."""
 
-    population: int = 2000
+    population: Annotated[int, Ge(2)] = 2000
     """chromosomes per generation"""
-    generations: int = 240
+    generations: Annotated[int, Ge(0)] = 240
     """generations after the initial one (an upper bound)"""
-    elite_fraction: float = 0.2
+    elite_fraction: Annotated[float, Interval(gt=0, lt=1)] = 0.2
     """share of the population kept unchanged each generation"""
-    mutant_fraction: float = 0.3
+    mutant_fraction: Annotated[float, Interval(ge=0, lt=1)] = 0.3
     """share replaced by fresh random chromosomes each generation"""
-    crossover_prob: float = 0.7
+    crossover_prob: Annotated[float, Interval(ge=0, le=1)] = 0.7
     """probability that an offspring gene comes from its elite parent (> 0.5 biases towards the elite)"""
-    stall_generations: int | None = None
+    stall_generations: StallGenerations = None
     """stop after this many generations without improvement (none: never)"""
-    time_limit_s: float | None = None
+    time_limit_s: TimeLimit = None
     """stop after this wall time, checked between generations (none: never)"""
 
-    def __post_init__(self) -> None:
-        _need(self.population >= 2, "population", f"must be >= 2, got {self.population}")
-        _need(self.generations >= 0, "generations", f"must be >= 0, got {self.generations}")
-        _need(0 < self.elite_fraction < 1, "elite_fraction", f"must be in (0, 1), got {self.elite_fraction}")
-        _need(0 <= self.mutant_fraction < 1, "mutant_fraction", f"must be in [0, 1), got {self.mutant_fraction}")
+    def __post_init__(self) -> None:  # the one check across the GA fields (each range is declared)
         _need(self.elite_fraction + self.mutant_fraction < 1, "mutant_fraction",
               f"elite_fraction + mutant_fraction must be < 1, got {self.elite_fraction + self.mutant_fraction:g}")
-        _need(0 <= self.crossover_prob <= 1, "crossover_prob", f"must be in [0, 1], got {self.crossover_prob}")
-        _need(self.stall_generations is None or self.stall_generations >= 1, "stall_generations",
-              f"must be >= 1, got {self.stall_generations}")
-        _need(self.time_limit_s is None or self.time_limit_s > 0, "time_limit_s",
-              f"must be > 0, got {self.time_limit_s}")
 
     def config(self, **engine) -> RkgaConfig:
         """The engine configuration with these parameters (``engine``: the seeding and target fields)."""
@@ -83,14 +79,9 @@ class RkgaConfig(GaParameters):
     target_cost      : stop as soon as the best cost is <= this (e.g. a known lower bound)
     """
 
-    initial_fraction: float = 0.5
-    initial_sigma: float = 0.1
+    initial_fraction: Annotated[float, Interval(ge=0, le=1)] = 0.5
+    initial_sigma: Annotated[float, Ge(0)] = 0.1
     target_cost: float | None = None
-
-    def __post_init__(self) -> None:
-        super().__post_init__()
-        _need(0 <= self.initial_fraction <= 1, "initial_fraction", f"must be in [0, 1], got {self.initial_fraction}")
-        _need(self.initial_sigma >= 0, "initial_sigma", f"must be >= 0, got {self.initial_sigma}")
 
     @property
     def n_elite(self) -> int:

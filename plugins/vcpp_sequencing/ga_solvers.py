@@ -13,6 +13,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from vcpp.options import Annotated, Interval
 from vcpp.stages.base import StageBase, StageContext
 from vcpp.stages.solver import CoverProblem, Selection
 from vcpp_sequencing import decoders, ga
@@ -21,11 +22,6 @@ from vcpp_sequencing.final import final_selection
 from vcpp_sequencing.instance import Instance, build_instance
 from vcpp_sequencing.settings import GaOptions, LkhOptions, NodeChoice
 from vcpp_sequencing.tours import tour_for_set
-
-
-def _check_fraction(value: float, field: str) -> None:
-    if not 0.0 <= value <= 1.0:
-        raise ValueError(f"{field}: must be in [0, 1], got {value}")
 
 
 class _GaSolver(StageBase):
@@ -55,7 +51,9 @@ class RkgaSctsp(_GaSolver):
     @dataclass(frozen=True, kw_only=True)
     class Options(GaOptions):
         node_choice: NodeChoice = "first"
+        """which node of each candidate's cluster the tour visits: its first, or a random one"""
         seed_cover: str | None = None
+        """solver whose cover, in its LKH-3 tour order, seeds the first population (none: random keys only)"""
 
     def solve(self, problem: CoverProblem, ctx: StageContext) -> Selection:
         inst = self._prepare(problem)
@@ -86,12 +84,10 @@ class RkgaScgtsp(_GaSolver):
 
     @dataclass(frozen=True, kw_only=True)
     class Options(GaOptions):
-        swap_fraction: float = 0.05
+        swap_fraction: Annotated[float, Interval(ge=0, le=1)] = 0.05
+        """share of each batch, the best, improved by Snyder & Daskin's swap and written back (0: none)"""
         seed_cover: str | None = None
-
-        def __post_init__(self) -> None:
-            super().__post_init__()
-            _check_fraction(self.swap_fraction, "swap_fraction")
+        """solver whose cover, in its LKH-3 tour order, seeds the first population (none: random keys only)"""
 
     def solve(self, problem: CoverProblem, ctx: StageContext) -> Selection:
         inst = self._prepare(problem)
@@ -117,7 +113,9 @@ class RkgaTsp(_GaSolver):
     @dataclass(frozen=True, kw_only=True)
     class Options(GaOptions):
         cover: str = "greedy"
+        """solver that picks the viewpoints the GA then orders"""
         node_choice: NodeChoice = "first"
+        """which node of each candidate's cluster the tour visits: its first, or a random one"""
 
     def solve(self, problem: CoverProblem, ctx: StageContext) -> Selection:
         inst = self._prepare(problem)
@@ -146,7 +144,9 @@ class GaScpGaTsp(RkgaTsp):
     @dataclass(frozen=True, kw_only=True)
     class Options(GaOptions):
         seed_cover: str | None = "greedy"
+        """solver whose cover seeds the cover GA's first population (none: random keys only)"""
         node_choice: NodeChoice = "first"
+        """which node of each candidate's cluster the tour visits: its first, or a random one"""
 
     def _cover(self, problem, inst, ctx, rng) -> np.ndarray:
         seed = self._initial(problem, inst, ctx, rng)
@@ -162,11 +162,9 @@ class GreedyScpGtsp(_GaSolver):
     @dataclass(frozen=True, kw_only=True)
     class Options(GaOptions):
         cover: str = "greedy"
-        swap_fraction: float = 0.05
-
-        def __post_init__(self) -> None:
-            super().__post_init__()
-            _check_fraction(self.swap_fraction, "swap_fraction")
+        """solver that picks the viewpoints whose clusters the GA then orders"""
+        swap_fraction: Annotated[float, Interval(ge=0, le=1)] = 0.05
+        """share of each batch, the best, improved by Snyder & Daskin's swap and written back (0: none)"""
 
     def solve(self, problem: CoverProblem, ctx: StageContext) -> Selection:
         inst = self._prepare(problem)

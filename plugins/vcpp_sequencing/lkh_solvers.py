@@ -9,6 +9,7 @@ import numpy as np
 
 from vcpp import progress
 from vcpp.errors import StageError
+from vcpp.options import Annotated, Ge, Interval, MinLen
 from vcpp.stages.base import StageBase, StageContext
 from vcpp.stages.solver import CoverProblem, Selection
 from vcpp_sequencing import ils
@@ -37,6 +38,7 @@ class LkhSolver(StageBase):
     @dataclass(frozen=True, kw_only=True)
     class Options(LkhOptions):
         cover: str = "greedy"
+        """solver that picks the viewpoints the LKH-3 tour then visits"""
 
     def solve(self, problem: CoverProblem, ctx: StageContext) -> Selection:
         inst = build_instance(problem, self.name, self.options.costs)
@@ -59,22 +61,16 @@ class CoverLkhLs(StageBase):
 
     @dataclass(frozen=True, kw_only=True)
     class Options(LkhOptions):
-        covers: tuple[str, ...] = ("greedy", "lp-round")
+        covers: Annotated[tuple[str, ...], MinLen(1)] = ("greedy", "lp-round")
+        """cover solvers whose covers start the search (names not installed are skipped)"""
         merge: bool = True
-        max_passes: int = 10
-        restarts: int = 30
-        perturb_share: float = 0.3
-
-        def __post_init__(self) -> None:
-            super().__post_init__()
-            if not self.covers:
-                raise ValueError("covers: name at least one cover solver")
-            if self.max_passes < 1:
-                raise ValueError(f"max_passes: must be >= 1, got {self.max_passes}")
-            if self.restarts < 0:
-                raise ValueError(f"restarts: must be >= 0, got {self.restarts}")
-            if not 0.0 < self.perturb_share <= 1.0:
-                raise ValueError(f"perturb_share: must be in (0, 1], got {self.perturb_share}")
+        """also try merge moves: two viewpoints close in the tour replaced by one"""
+        max_passes: Annotated[int, Ge(1)] = 10
+        """drop / swap / merge passes per cover, at most, each followed by a new LKH-3 tour"""
+        restarts: Annotated[int, Ge(0)] = 30
+        """rounds of iterated local search from the best set (0: none)"""
+        perturb_share: Annotated[float, Interval(gt=0, le=1)] = 0.3
+        """share of the viewpoints an iterated-local-search round drops before repairing"""
 
     def solve(self, problem: CoverProblem, ctx: StageContext) -> Selection:
         inst = build_instance(problem, self.name, self.options.costs)

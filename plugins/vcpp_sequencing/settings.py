@@ -5,9 +5,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
-from vcpp.options import Options
+from vcpp.options import Annotated, Ge, Options
 
-from vcpp_algorithms.rkga import GaParameters
+from vcpp_algorithms.rkga import GaParameters, StallGenerations
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -17,11 +17,9 @@ class CostOptions(Options):
     a search is repeated on the refined matrix until its best tour uses exact legs only."""
 
     costs: Literal["lazy", "exact"] = "lazy"
-    exact_rounds: int = 8  # measured: tools/results/arm/exact_rounds_{3,8}.json (BENCHMARKS.md, arm)
-
-    def __post_init__(self) -> None:
-        if self.exact_rounds < 1:
-            raise ValueError(f"exact_rounds: must be >= 1, got {self.exact_rounds}")
+    """travel costs: lower bounds with exact legs only for kept tours ("lazy"), or every pair's exact leg first ("exact")"""
+    exact_rounds: Annotated[int, Ge(1)] = 8  # measured: tools/results/arm/exact_rounds_{3,8}.json (BENCHMARKS.md, arm)
+    """lazy costs: searches repeated on the refined matrix, at most, until the best tour uses exact legs only"""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -30,11 +28,7 @@ class GaOptions(GaParameters, CostOptions):
     defaults except an early stop after ``stall_generations`` without improvement (ch. 7.4.4:
     the GA converges before 100 generations)."""
 
-    stall_generations: int | None = 40
-
-    def __post_init__(self) -> None:
-        CostOptions.__post_init__(self)
-        GaParameters.__post_init__(self)
+    stall_generations: StallGenerations = 40
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -42,15 +36,10 @@ class LkhOptions(CostOptions):
     """LKH-3 through elkai: ``runs`` independent runs, ``max_trials`` trials each (None: LKH's
     default, the number of nodes; capping it keeps 1,000-node tours at a few seconds)."""
 
-    runs: int = 1
-    max_trials: int | None = 100
-
-    def __post_init__(self) -> None:
-        super().__post_init__()
-        if self.runs < 1:
-            raise ValueError(f"runs: must be >= 1, got {self.runs}")
-        if self.max_trials is not None and self.max_trials < 1:
-            raise ValueError(f"max_trials: must be >= 1, got {self.max_trials}")
+    runs: Annotated[int, Ge(1)] = 1
+    """independent LKH-3 runs per tour; the best is kept"""
+    max_trials: Annotated[int, Ge(1)] | None = 100
+    """LKH-3 trials per run (none: LKH's default, the number of nodes)"""
 
 
 NodeChoice = Literal["first", "random"]

@@ -8,7 +8,7 @@ from typing import Callable
 import numpy as np
 
 from vcpp.model.viewpoints import Viewpoints
-from vcpp.options import Options
+from vcpp.options import Annotated, Ge, Gt, Options
 from vcpp.stages.sampler import SamplingProblem
 
 from vcpp_viewplan.field import attraction, perturb
@@ -20,33 +20,25 @@ MAX_ATTEMPTS = 30
 
 @dataclass(frozen=True, kw_only=True)
 class FieldSamplerOptions(Options):
-    """count          candidates in the first round; refine_count in each later round
-                      (default count / 2); rounds: solve-and-resample rounds (thesis 3.2.4: 3)
-    inclusion_m    potential-field inclusion distance d_max (default: the camera's max depth)
-    direction_sigma std of the Gaussian added to the unit viewing direction (Eq. 3.3)
-    facing_only    only patches facing a point attract it (False: the thesis's plain sum)
-    voxel_m        voxel pitch (default: the finest within max_voxels)
-    """
+    """The voxel samplers' shared options: how many candidates per round, how the potential
+    field aims them, and the voxel grid."""
 
-    count: int = 2000
-    refine_count: int | None = None
-    rounds: int = 1
-    inclusion_m: float | None = None
-    direction_sigma: float = 0.1
+    count: Annotated[int, Ge(1)] = 2000
+    """candidates drawn in the first round"""
+    refine_count: Annotated[int, Ge(1)] | None = None
+    """candidates drawn in each later round, around the patches still short of the requirement (none: count / 2)"""
+    rounds: Annotated[int, Ge(1)] = 1
+    """solve-and-resample rounds (thesis 3.2.4 uses 3)"""
+    inclusion_m: Annotated[float, Gt(0)] | None = None
+    """potential-field inclusion distance d_max: patches farther than this do not attract a candidate (none: the camera's max depth)"""
+    direction_sigma: Annotated[float, Ge(0)] = 0.1
+    """std of the Gaussian noise added to the unit viewing direction (thesis Eq. 3.3)"""
     facing_only: bool = True
-    voxel_m: float | None = None
-    max_voxels: int = 2_000_000
-
-    def __post_init__(self) -> None:
-        _positive_int(self, "count", "rounds", "max_voxels")
-        if self.refine_count is not None:
-            _positive_int(self, "refine_count")
-        for key in ("inclusion_m", "voxel_m"):
-            value = getattr(self, key)
-            if value is not None and not value > 0:
-                raise ValueError(f"{key}: must be positive, got {value}")
-        if self.direction_sigma < 0:
-            raise ValueError(f"direction_sigma: must be >= 0, got {self.direction_sigma}")
+    """only patches facing a candidate attract it (false: the thesis's plain sum over all patches)"""
+    voxel_m: Annotated[float, Gt(0)] | None = None
+    """voxel pitch of the scene grid (none: the finest within max_voxels)"""
+    max_voxels: Annotated[int, Ge(1)] = 2_000_000
+    """largest voxel grid: bounds memory and sets the pitch when voxel_m is none"""
 
     def round_count(self, round_index: int) -> int:
         if round_index == 0:
@@ -107,9 +99,3 @@ def patch_weights(problem: SamplingProblem) -> np.ndarray:
         w = w * np.asarray(problem.focus, float)
     return w
 
-
-def _positive_int(options, *keys: str) -> None:
-    for key in keys:
-        value = getattr(options, key)
-        if value < 1:
-            raise ValueError(f"{key}: must be >= 1, got {value}")

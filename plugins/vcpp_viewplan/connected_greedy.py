@@ -9,7 +9,7 @@ from typing import ClassVar, Literal
 import numpy as np
 from scipy.sparse.csgraph import connected_components, dijkstra
 
-from vcpp.options import Options
+from vcpp.options import Annotated, Ge, Gt, Options
 from vcpp.stages.base import StageBase, StageContext
 from vcpp.stages.solver import CoverProblem, Selection
 
@@ -22,14 +22,10 @@ class ConnectivityOptions(Options):
     """distance_m: D_th, the farthest two connected viewpoints may be; min_shared: lambda_min,
     the patches both must see (thesis Table 5.1: 10 m, 5 patches)."""
 
-    distance_m: float = 10.0
-    min_shared: int = 5
-
-    def __post_init__(self) -> None:
-        if not self.distance_m > 0:
-            raise ValueError(f"distance_m: must be positive, got {self.distance_m}")
-        if self.min_shared < 0:
-            raise ValueError(f"min_shared: must be >= 0, got {self.min_shared}")
+    distance_m: Annotated[float, Gt(0)] = 10.0
+    """D_th: two viewpoints farther apart than this are not adjacent"""
+    min_shared: Annotated[int, Ge(0)] = 5
+    """lambda_min: patches two adjacent viewpoints must both see"""
 
 
 class ConnectedGreedySolver(StageBase):
@@ -48,17 +44,15 @@ class ConnectedGreedySolver(StageBase):
     @dataclass(frozen=True, kw_only=True)
     class Options(ConnectivityOptions):
         start: Literal["best", "random"] = "best"
-        starts: int = 3
+        """first viewpoint of each run: the highest-gain candidates, or random ones (the thesis)"""
+        starts: Annotated[int, Ge(1)] = 3
+        """runs from different first viewpoints; the smallest connected cover is kept"""
         prune: bool = True
+        """drop viewpoints the cover does not need when the rest stays connected"""
         when_stuck: Literal["bridge", "stop"] = "bridge"
         """What to do when no neighbour of the selection adds coverage: "bridge" adds the shortest
         adjacency path to the best gain-per-hop candidate; "stop" ends there, as the thesis's
         Alg. 4 is written (the cover may then fall short of the requirement: status infeasible)."""
-
-        def __post_init__(self) -> None:
-            super().__post_init__()
-            if self.starts < 1:
-                raise ValueError(f"starts: must be >= 1, got {self.starts}")
 
     def solve(self, problem: CoverProblem, ctx: StageContext) -> Selection:
         t0 = time.perf_counter()

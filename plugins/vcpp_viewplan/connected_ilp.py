@@ -8,7 +8,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from vcpp.options import Options
+from vcpp.options import Annotated, Ge, Gt, Options
 from vcpp.stages.base import StageBase, StageContext
 from vcpp.stages.solver import CoverProblem, Selection
 
@@ -34,16 +34,12 @@ class ConnectedIlpSolver(StageBase):
 
     @dataclass(frozen=True, kw_only=True)
     class Options(ConnectivityOptions):
-        time_limit_s: float = 60.0
-        max_rounds: int = 30
+        time_limit_s: Annotated[float, Gt(0)] = 60.0
+        """wall time for all MIP rounds together; the connected-greedy cover is kept if none finishes"""
+        max_rounds: Annotated[int, Ge(1)] = 30
+        """MIP solves at most, each adding connectivity cuts for the components of the last answer"""
         ipm_root: bool = False
-
-        def __post_init__(self) -> None:
-            super().__post_init__()
-            if not self.time_limit_s > 0:
-                raise ValueError(f"time_limit_s: must be > 0, got {self.time_limit_s}")
-            if self.max_rounds < 1:
-                raise ValueError(f"max_rounds: must be >= 1, got {self.max_rounds}")
+        """solve HiGHS's root LP with the interior-point method instead of simplex"""
 
     def solve(self, problem: CoverProblem, ctx: StageContext) -> Selection:
         start = time.perf_counter()

@@ -9,6 +9,7 @@ import numpy as np
 
 from vcpp.errors import StageError
 from vcpp.model.viewpoints import Viewpoints
+from vcpp.options import Annotated, Ge, Gt
 from vcpp.stages.base import StageBase, StageContext
 from vcpp.stages.sampler import SamplingProblem
 
@@ -29,16 +30,14 @@ class DilationSampler(StageBase):
     class Options(FieldSamplerOptions):
         """depth_min_m / depth_max_m: the shell's radii (default: the camera's depth range)."""
 
-        depth_min_m: float | None = None
-        depth_max_m: float | None = None
+        depth_min_m: Annotated[float, Ge(0)] | None = None
+        """inner radius of the shell around the target: candidates are at least this far from it (none: the camera's min depth)"""
+        depth_max_m: Annotated[float, Gt(0)] | None = None
+        """outer radius of the shell: candidates are at most this far from the target (none: the camera's max depth)"""
 
-        def __post_init__(self) -> None:
+        def __post_init__(self) -> None:  # checks across fields
             super().__post_init__()
             lo, hi = self.depth_min_m, self.depth_max_m
-            if lo is not None and lo < 0:
-                raise ValueError(f"depth_min_m: must be >= 0, got {lo}")
-            if hi is not None and not hi > 0:
-                raise ValueError(f"depth_max_m: must be positive, got {hi}")
             if lo is not None and hi is not None and lo >= hi:
                 raise ValueError(f"depth_min_m: must be below depth_max_m ({lo} >= {hi})")
 

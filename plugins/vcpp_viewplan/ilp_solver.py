@@ -8,7 +8,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from vcpp.options import Options
+from vcpp.options import Annotated, Ge, Gt, Interval, Options
 from vcpp.stages.base import StageBase, StageContext
 from vcpp.stages.solver import CoverProblem, Selection
 
@@ -42,18 +42,14 @@ class IlpSolver(StageBase):
 
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
-        time_limit_s: float = 60.0
-        heuristic_share: float = 0.4
+        time_limit_s: Annotated[float, Gt(0)] = 60.0
+        """wall time for the lp-round heuristic and the HiGHS MIP together"""
+        heuristic_share: Annotated[float, Interval(gt=0, lt=1)] = 0.4
+        """share of time_limit_s the lp-round heuristic may use before the full MIP"""
         ipm_root: bool = False
-        threads: int = 1
-
-        def __post_init__(self) -> None:
-            if not self.time_limit_s > 0:
-                raise ValueError(f"time_limit_s: must be > 0, got {self.time_limit_s}")
-            if not 0.0 < self.heuristic_share < 1.0:
-                raise ValueError(f"heuristic_share: must be in (0, 1), got {self.heuristic_share}")
-            if self.threads < 1:
-                raise ValueError(f"threads: must be >= 1, got {self.threads}")
+        """solve HiGHS's root LP with the interior-point method instead of simplex"""
+        threads: Annotated[int, Ge(1)] = 1
+        """HiGHS threads for the MIP"""
 
     def solve(self, problem: CoverProblem, ctx: StageContext) -> Selection:
         start = time.perf_counter()

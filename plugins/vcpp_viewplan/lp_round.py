@@ -10,7 +10,7 @@ from typing import ClassVar
 import numpy as np
 import scipy.sparse as sp
 
-from vcpp.options import Options
+from vcpp.options import Annotated, Gt, Options
 from vcpp.stages.base import StageBase, StageContext
 from vcpp.stages.solver import CoverProblem, Selection
 
@@ -136,11 +136,8 @@ class LpRoundSolver(StageBase):
 
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
-        time_limit_s: float = 10.0
-
-        def __post_init__(self) -> None:
-            if not self.time_limit_s > 0:
-                raise ValueError(f"time_limit_s: must be > 0, got {self.time_limit_s}")
+        time_limit_s: Annotated[float, Gt(0)] = 10.0
+        """wall time for the LP, the restricted MIP, rounding and local search together"""
 
     def solve(self, problem: CoverProblem, ctx: StageContext) -> Selection:
         start = time.perf_counter()

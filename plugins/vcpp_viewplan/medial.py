@@ -10,6 +10,7 @@ from scipy import ndimage
 
 from vcpp.errors import StageError
 from vcpp.model.viewpoints import Viewpoints
+from vcpp.options import Annotated, Ge, Gt, Interval
 from vcpp.stages.base import StageBase, StageContext
 from vcpp.stages.sampler import SamplingProblem
 
@@ -38,23 +39,18 @@ class MedialSampler(StageBase):
 
     @dataclass(frozen=True, kw_only=True)
     class Options(FieldSamplerOptions):
-        dilation: float = 1.5
+        dilation: Annotated[float, Interval(ge=1, le=3)] = 1.5
+        """half-width of the dilating cube as a multiple of the max depth (thesis: 1.4-1.6)"""
         skeleton: Literal["ridge", "thin"] = "ridge"
-        spacing_m: float | None = None
-        sigma_m: float | None = None
-        depth_min_m: float | None = None
-        depth_max_m: float | None = None
-
-        def __post_init__(self) -> None:
-            super().__post_init__()
-            if not 1.0 <= self.dilation <= 3.0:
-                raise ValueError(f"dilation: must be in [1, 3] (thesis: 1.4-1.6), got {self.dilation}")
-            for key in ("spacing_m", "sigma_m", "depth_max_m"):
-                value = getattr(self, key)
-                if value is not None and not value > 0:
-                    raise ValueError(f"{key}: must be positive, got {value}")
-            if self.depth_min_m is not None and self.depth_min_m < 0:
-                raise ValueError(f"depth_min_m: must be >= 0, got {self.depth_min_m}")
+        """medial object: voxels equidistant from target and volume boundary ("ridge"), or scikit-image's 3-D thinning ("thin", slower)"""
+        spacing_m: Annotated[float, Gt(0)] | None = None
+        """medial points are thinned to one per cube cell of this edge (none: the voxel pitch or 0.1 x max depth, the larger)"""
+        sigma_m: Annotated[float, Gt(0)] | None = None
+        """std of the Gaussian around a medial point that candidates are drawn from (none: 0.1 x max depth)"""
+        depth_min_m: Annotated[float, Ge(0)] | None = None
+        """candidates closer than this to the target are rejected (none: the camera's min depth)"""
+        depth_max_m: Annotated[float, Gt(0)] | None = None
+        """max depth used for the dilation, the medial points' reach and the shell (none: the camera's max depth)"""
 
     def __init__(self, options=None) -> None:
         super().__init__(options)

@@ -12,7 +12,9 @@ import numpy as np
 from vcpp.stages.base import StageBase, StageContext
 from vcpp.stages.solver import CoverProblem, Selection
 
-from vcpp_algorithms.rkga import GaParameters, RkgaConfig, keys_for_order, minimise
+from vcpp.options import Annotated, Ge, Interval
+
+from vcpp_algorithms.rkga import GaParameters, RkgaConfig, StallGenerations, TimeLimit, keys_for_order, minimise
 from vcpp_algorithms.multicover import CoverTarget, as_csr, prune
 from vcpp_viewplan.decoder import decode_order, prefix_lengths, sorted_prefix
 from vcpp_viewplan.warm import greedy_start
@@ -32,24 +34,18 @@ class RkgaSolver(StageBase):
 
     @dataclass(frozen=True, kw_only=True)
     class Options(GaParameters):
-        stall_generations: int | None = 40
-        time_limit_s: float | None = 300.0
-        initial_fraction: float = 0.5
-        initial_swaps: float = 2.0
-        cap_slack: float = 1.3
-        polish: int = 32
+        stall_generations: StallGenerations = 40
+        time_limit_s: TimeLimit = 300.0
+        initial_fraction: Annotated[float, Interval(gt=0, le=1)] = 0.5
+        """share of the first population that are copies of the greedy cover's chromosome with a few genes moved"""
+        initial_swaps: Annotated[float, Ge(0)] = 2.0
+        """mean number of genes moved into and out of the cover in each such copy (Poisson)"""
+        cap_slack: Annotated[float, Ge(1)] = 1.3
+        """decoding stops at this multiple of the best cover length so far (longer prefixes cannot reach the elite)"""
+        polish: Annotated[int, Ge(0)] = 32
+        """best chromosomes per generation whose covers drop redundant viewpoints, written back (Lamarckian)"""
         prune: bool = True
-
-        def __post_init__(self) -> None:
-            super().__post_init__()  # the GA fields, named in the messages
-            if self.cap_slack < 1.0:
-                raise ValueError(f"cap_slack: must be >= 1, got {self.cap_slack}")
-            if not 0.0 < self.initial_fraction <= 1.0:
-                raise ValueError(f"initial_fraction: must be in (0, 1], got {self.initial_fraction}")
-            if self.initial_swaps < 0:
-                raise ValueError(f"initial_swaps: must be >= 0, got {self.initial_swaps}")
-            if self.polish < 0:
-                raise ValueError(f"polish: must be >= 0, got {self.polish}")
+        """drop viewpoints the final cover does not need"""
 
         def config(self) -> RkgaConfig:
             return super().config(initial_fraction=0.0, initial_sigma=0.0)  # seeded by ``near`` instead

@@ -138,13 +138,13 @@ def test_stages_describes_every_installed_stage(plugins):
             assert all(f"'{name}'" in text for name in registry.names())
 
 
-def test_mission_01_stages_document_every_option(plugins):
-    """The README's first mission: each of its stages' options has its one line of meaning."""
-    from vcpp.model.mission import load_mission
-    from vcpp.options import option_docs
-    from vcpp.pipeline import KIND_REGISTRY
-
-    mission = load_mission(MISSIONS / "01_box_inspection.toml")
-    for kind, spec in mission.stages.items():
-        cls = plugins.registries[KIND_REGISTRY[kind]].get(spec.name)
-        assert [d.name for d in option_docs(cls.Options) if not d.help] == [], f"{kind} {spec.name}"
+def test_stages_show_meaning_unit_and_allowed_values(capsys):
+    """`vcpp stages solver ilp`: each option's type, unit, default, declared range and meaning."""
+    assert main(["stages", "solver", "ilp"]) == 0
+    out = " ".join(capsys.readouterr().out.split())
+    assert ("time_limit_s float [s], default 60.0, > 0: wall time for the lp-round heuristic and "
+            "the HiGHS MIP together") in out
+    assert "heuristic_share float, default 0.4, in (0, 1): share of time_limit_s" in out
+    assert main(["stages", "platform", "multirotor"]) == 0
+    out = " ".join(capsys.readouterr().out.split())
+    assert "battery_reserve float, default 0.2, in [0, 1): share of battery_s" in out

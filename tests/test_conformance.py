@@ -45,6 +45,14 @@ def plan_dir_for(cls, tmp_path_factory):
     return out
 
 
+@pytest.mark.parametrize("cls", [pytest.param(e.cls, id=f"{kind}/{e.name}")
+                                 for kind in KINDS for e in PLUGINS.registries[kind]])
+def test_every_option_has_a_meaning(cls):
+    """`vcpp stages KIND NAME` shows one line of meaning for each option of every stage (and
+    says what none means where none is allowed): a new option without one fails here."""
+    testing.check_options(cls)
+
+
 def test_meta_every_hook_has_a_conformance_test():
     assert set(KIND_CHECKS) == set(KINDS)
     for kind, check in KIND_CHECKS.items():
@@ -98,6 +106,7 @@ def test_checker(cls, tmp_path, tmp_path_factory):
 def test_command(cls):
     import argparse
 
+    testing.check_options(cls)
     parser = argparse.ArgumentParser(prog=f"vcpp {cls.name}")
     cls().add_arguments(parser)
     assert cls.help and parser.format_help()

@@ -10,7 +10,10 @@ Interval(gt=0, le=1)]``, ``sizes_m: tuple[Annotated[float, Gt(0)], ...]``, ``Min
 ``Check(test, "a plain file name")`` for what a bound cannot say; ``Options`` checks them all in
 one place (``check_declared``, before a subclass's own ``__post_init__``) and the listing shows them.
 annotated-types only declares (pydantic and msgspec read the same objects); the checking is
-here, ~60 lines, because pydantic's dataclasses cost ~150 ms of import and change coercion."""
+written here (``check_value``, ~50 lines) because importing pydantic.dataclasses took 7x as long
+as annotated-types (median 517 vs 76 ms under load, tools/results/options/import_cost_ms.txt:
+the 0.5 s budget of ``vcpp stages`` alone) and its coercion differs from ``coerce``'s, and attrs'
+validators would mean rewriting every Options dataclass as an attrs class."""
 
 from __future__ import annotations
 
@@ -31,7 +34,7 @@ from vcpp.errors import MissionError
 from vcpp.registry import did_you_mean
 
 __all__ = ["Annotated", "Check", "Ge", "Gt", "Interval", "LatLonDeg", "Le", "Len", "Lt", "MaxLen", "MinLen",
-           "OptionValueError", "Options", "PLAIN_FILE_NAME", "Unit", "check_declared", "option_docs",
+           "OptionValueError", "Options", "PLAIN_FILE_NAME", "Unit", "check_declared", "option_docs", "option_help",
            "parse_options"]
 
 O = TypeVar("O")
@@ -347,6 +350,14 @@ def _unit_of_type(tp: Any, name: str) -> str:
             if unit:
                 return unit
     return unit_of(name) if name else ""
+
+
+def option_help(cls: type, name: str) -> str:
+    """One option's meaning with its unit and allowed values, for a command-line argument's help:
+    'k of the k-fold cross-validation (>= 2)'."""
+    doc = next(d for d in option_docs(cls) if d.name == name)
+    extra = ", ".join(x for x in (f"[{doc.unit}]" if doc.unit else "", doc.allowed) if x)
+    return f"{doc.help} ({extra})" if extra else doc.help
 
 
 def unit_of(name: str) -> str:

@@ -8,7 +8,6 @@ import inspect
 
 from vcpp.errors import UnknownStageError
 from vcpp.hookspecs import KINDS
-from vcpp.options import option_docs
 from vcpp.registry import did_you_mean
 
 SINGULAR = {"target": "targets", "patcher": "patchers", "patches": "patchers", "sampler": "samplers",
@@ -46,6 +45,8 @@ def _kind_overview(plugins, kind: str) -> str:
 def stage_text(entry, label: str) -> str:
     """A stage's heading, summary, and one line per option (name, type, unit, default, allowed
     values, meaning)."""
+    from vcpp.options import option_docs  # not for the overview: it imports no stage and no options
+
     cls = entry.cls
     summary = (inspect.getdoc(cls) or "").split("\n\n")[0].replace("\n", " ")
     lines = [f"{label} '{entry.name}' (plugin {entry.plugin}): {summary}".rstrip(": ")]

@@ -38,7 +38,9 @@ def _fail(rule: str, cls: type, message: str) -> None:
 
 
 def instantiate(cls: type, options: dict | None = None) -> Any:
-    """The stage with ``options`` (default: its ``conformance_options``), parsed like a mission."""
+    """The stage with ``options`` (default: its ``conformance_options``), parsed like a mission,
+    after ``check_options`` (every kind's conformance check starts here)."""
+    check_options(cls)
     table = getattr(cls, "conformance_options", {}) if options is None else options
     return cls(parse_options(cls.Options, table, f"{cls.name}"))
 

@@ -10,7 +10,7 @@ from typing import ClassVar
 import numpy as np
 
 from vcpp.errors import InputFileError
-from vcpp.options import Options
+from vcpp.options import Annotated, Ge, Gt, Options
 from vcpp.stages import CheckReport, StageBase, StageContext
 
 from .cellfile import CELL_FILE, read_cell
@@ -35,16 +35,14 @@ class ArmTrajectoryChecker(StageBase):
 
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
-        step_deg: float = 1.0
-        rel_tol: float = 1e-6
-        pose_tol_mm: float = 0.1
-        pose_tol_deg: float = 0.01
-
-        def __post_init__(self) -> None:
-            if self.step_deg <= 0 or self.rel_tol < 0:
-                raise ValueError("step_deg must be positive and rel_tol >= 0")
-            if self.pose_tol_mm <= 0 or self.pose_tol_deg <= 0:
-                raise ValueError("pose_tol_mm/pose_tol_deg: must be positive")
+        step_deg: Annotated[float, Gt(0)] = 1.0
+        """joint-space step at which the straight pieces between samples are checked for collisions"""
+        rel_tol: Annotated[float, Ge(0)] = 1e-6
+        """share by which a velocity, acceleration or jerk may exceed its limit before it counts as a violation"""
+        pose_tol_mm: Annotated[float, Gt(0)] = 0.1
+        """farthest a scan configuration may place the sensor from its viewpoint's position"""
+        pose_tol_deg: Annotated[float, Gt(0)] = 0.01
+        """largest angle between the sensor's placed and planned orientation"""
 
     def check(self, subject: Path, plan_dir: Path | None, out_dir: Path, ctx: StageContext) -> CheckReport:
         subject = Path(subject)

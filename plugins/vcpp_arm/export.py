@@ -11,7 +11,7 @@ import numpy as np
 from vcpp.atomic import atomic_open
 from vcpp.errors import UnsafePlanError
 from vcpp.model.plan import Plan
-from vcpp.options import Options
+from vcpp.options import Annotated, Gt, Options
 from vcpp.stages import StageBase
 from vcpp.planfile import viewpoint_id
 
@@ -37,12 +37,10 @@ class ArmTrajectoryExporter(StageBase):
 
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
-        rate_hz: float = 100.0
-        ros_rate_hz: float = 20.0
-
-        def __post_init__(self) -> None:
-            if self.rate_hz <= 0 or self.ros_rate_hz <= 0:
-                raise ValueError("rate_hz/ros_rate_hz: must be positive")
+        rate_hz: Annotated[float, Gt(0)] = 100.0
+        """sample rate of joint_trajectory.csv/.json (every jerk switch is added as well)"""
+        ros_rate_hz: Annotated[float, Gt(0)] = 20.0
+        """sample rate of the ROS joint_trajectory.yaml (every jerk switch is added as well)"""
 
     def export(self, plan: Plan, out_dir: Path) -> list[Path]:
         if plan.route.extras.get("joint_trajectory") is None:

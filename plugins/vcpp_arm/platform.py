@@ -10,7 +10,7 @@ import numpy as np
 from vcpp.errors import InputFileError, StageError
 from vcpp.model.scene import Scene
 from vcpp.model.viewpoints import Viewpoints
-from vcpp.options import Options
+from vcpp.options import Annotated, Check, Ge, Gt, Interval, Options
 from vcpp.stages import Leg, Route, Selection, StageBase, StageContext, cluster_nodes
 
 from .armsetup import ArmSetup, build_setup
@@ -33,60 +33,68 @@ class ArmPlatform(StageBase):
 
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
-        urdf: str = ""                       # empty: the bundled IRB 4600-60/2.05
+        urdf: str = ""
+        """URDF of the serial arm; a relative path starts at the mission file's folder (empty: the bundled ABB IRB 4600-60/2.05)"""
         flange_frame: str = "tool0"
+        """URDF frame the tool is mounted on"""
         base_xyz_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+        """robot base position in the world (scene) frame"""
         base_yaw_deg: float = 0.0
-        tool_xyz_m: tuple[float, float, float] = (0.0, 0.0, 0.26)   # flange -> sensor centre
+        """robot base rotation about the vertical axis"""
+        tool_xyz_m: tuple[float, float, float] = (0.0, 0.0, 0.26)
+        """sensor (camera) centre in the flange frame"""
         tool_rpy_deg: tuple[float, float, float] = (0.0, 0.0, 0.0)
-        sensor_box_m: tuple[float, float, float] = (0.16, 0.10, 0.26)
-        sensor_box_center_m: tuple[float, ...] = ()  # in the sensor frame; empty: behind the optics
-        home_deg: tuple[float, ...] = ()     # empty: bundled arm (0,0,0,0,30,0), else zeros
-        acceleration_rad_s2: tuple[float, ...] = ()   # empty: 2 x velocity limit
-        jerk_rad_s3: tuple[float, ...] = ()           # empty: 10 x acceleration
-        velocity_scale: float = 1.0
-        margin_m: float = 0.02
-        self_margin_m: float = 0.005
-        check_step_deg: float = 1.0
-        rrt_timeout_s: float = 2.0
+        """sensor orientation in the flange frame as roll, pitch, yaw"""
+        sensor_box_m: tuple[Annotated[float, Ge(0)], Annotated[float, Ge(0)], Annotated[float, Ge(0)]] = (0.16, 0.10, 0.26)
+        """sizes of the collision box around the sensor, in the sensor frame's x, y, z"""
+        sensor_box_center_m: Annotated[tuple[float, ...], Check(lambda v: len(v) in (0, 3), "empty or x, y, z")] = ()
+        """centre of that box in the sensor frame (empty: behind the optics)"""
+        home_deg: tuple[float, ...] = ()
+        """joint angles where every cycle starts and ends (empty: (0, 0, 0, 0, 30, 0) for the bundled arm, else zeros)"""
+        acceleration_rad_s2: tuple[Annotated[float, Gt(0)], ...] = ()
+        """joint acceleration limits, one for all joints or one per joint (empty: 2 x each velocity limit)"""
+        jerk_rad_s3: tuple[Annotated[float, Gt(0)], ...] = ()
+        """joint jerk limits, one for all joints or one per joint (empty: 10 x each acceleration limit)"""
+        velocity_scale: Annotated[float, Interval(gt=0, le=1)] = 1.0
+        """share of the URDF's velocity (and the acceleration, jerk) limits the timed trajectory uses"""
+        margin_m: Annotated[float, Ge(0)] = 0.02
+        """least distance kept between the arm or sensor and the part, table and other obstacles"""
+        self_margin_m: Annotated[float, Ge(0)] = 0.005
+        """least distance kept between the arm's own links"""
+        check_step_deg: Annotated[float, Gt(0)] = 1.0
+        """joint-space step at which a motion is checked for collisions"""
+        rrt_timeout_s: Annotated[float, Gt(0)] = 2.0
+        """time the sampling-based planner may spend on one motion that the straight joint path cannot make"""
         ik: Literal["auto", "numeric"] = "auto"
-        ik_restarts: int = 16
-        roll_step_deg: float = 30.0
-        cluster_size: int = 1               # fixed table: joint vectors; turntable: table angles
-        ik_per_angle: int = 1               # turntable: joint vectors per table angle
+        """inverse kinematics: analytic when the arm's geometry allows it ("auto"), or always numeric"""
+        ik_restarts: Annotated[int, Ge(1)] = 16
+        """random starts of the numeric IK per pose"""
+        roll_step_deg: Annotated[float, Ge(0)] = 30.0
+        """rotation about the optical axis tried when roll 0 has no collision-free IK (0 and 180 first; 0: only those two)"""
+        cluster_size: Annotated[int, Ge(1)] = 1
+        """configurations kept per viewpoint: joint vectors quickest from home (fixed table) or table angles (turntable)"""
+        ik_per_angle: Annotated[int, Ge(1)] = 1
+        """turntable: joint vectors kept per table angle"""
         equal_clusters: bool = True
+        """drop viewpoints with fewer than cluster_size configurations"""
         turntable: bool = False
-        turntable_speed_rad_s: float = 6.98
-        turntable_acceleration_rad_s2: float = 10.0
-        turntable_jerk_rad_s3: float = 100.0
-        turntable_limit_deg: float = 180.0
-        angle_samples: int = 24
-        inspection_s: float = 1.0
+        """the table turns the part: a rotary axis under the table's centre joins the arm"""
+        turntable_speed_rad_s: Annotated[float, Gt(0)] = 6.98
+        """turntable velocity limit"""
+        turntable_acceleration_rad_s2: Annotated[float, Gt(0)] = 10.0
+        """turntable acceleration limit"""
+        turntable_jerk_rad_s3: Annotated[float, Gt(0)] = 100.0
+        """turntable jerk limit"""
+        turntable_limit_deg: Annotated[float, Gt(0)] = 180.0
+        """the turntable turns within plus or minus this angle"""
+        angle_samples: Annotated[int, Ge(1)] = 24
+        """turntable: table angles drawn per roll when looking for configurations"""
+        inspection_s: Annotated[float, Ge(0)] = 1.0
+        """time the arm holds still at each viewpoint for the measurement"""
         calibration: str = ""
-        payload_kg: float = 0.0
-
-        def __post_init__(self) -> None:
-            positive = {"velocity_scale": self.velocity_scale, "check_step_deg": self.check_step_deg,
-                        "rrt_timeout_s": self.rrt_timeout_s, "turntable_speed_rad_s": self.turntable_speed_rad_s,
-                        "turntable_acceleration_rad_s2": self.turntable_acceleration_rad_s2,
-                        "turntable_jerk_rad_s3": self.turntable_jerk_rad_s3, "turntable_limit_deg": self.turntable_limit_deg}
-            for key, value in positive.items():
-                if value <= 0:
-                    raise ValueError(f"{key}: must be positive, got {value}")
-            if self.velocity_scale > 1:
-                raise ValueError(f"velocity_scale: must be in (0, 1], got {self.velocity_scale}")
-            for key in ("margin_m", "self_margin_m", "inspection_s", "payload_kg", "roll_step_deg"):
-                if getattr(self, key) < 0:
-                    raise ValueError(f"{key}: must be >= 0, got {getattr(self, key)}")
-            for key in ("cluster_size", "ik_restarts", "angle_samples", "ik_per_angle"):
-                if getattr(self, key) < 1:
-                    raise ValueError(f"{key}: must be >= 1, got {getattr(self, key)}")
-            if any(v <= 0 for v in self.acceleration_rad_s2 + self.jerk_rad_s3):
-                raise ValueError("acceleration_rad_s2/jerk_rad_s3: limits must be positive")
-            if len(self.sensor_box_center_m) not in (0, 3):
-                raise ValueError(f"sensor_box_center_m: give x, y, z (m), got {list(self.sensor_box_center_m)}")
-            if min(self.sensor_box_m) < 0:
-                raise ValueError(f"sensor_box_m: sizes must be >= 0, got {list(self.sensor_box_m)}")
+        """calibration.json written by `vcpp calibrate`, used by the IK (empty: the nominal URDF kinematics)"""
+        payload_kg: Annotated[float, Ge(0)] = 0.0
+        """payload the calibration's GP residual is evaluated at"""
 
     def __init__(self, options=None):
         super().__init__(options)

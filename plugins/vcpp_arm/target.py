@@ -9,7 +9,7 @@ import trimesh
 
 from vcpp.errors import InputFileError
 from vcpp.model.scene import Scene
-from vcpp.options import Options
+from vcpp.options import Annotated, Gt, Options
 from vcpp.stages import StageBase, StageContext
 
 from .cellscene import CELL_INFO, table_mesh
@@ -23,22 +23,24 @@ class ArmCellTarget(StageBase):
 
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
-        file: str = ""                                   # empty: a box of size_m
-        size_m: tuple[float, float, float] | None = None  # fit the part's bounding box to this
-        scale: float = 1.0                               # used when size_m is not given
+        file: str = ""
+        """mesh file of the part; a relative path starts at the mission file's folder (empty: a box of size_m)"""
+        size_m: tuple[Annotated[float, Gt(0)], Annotated[float, Gt(0)], Annotated[float, Gt(0)]] | None = None
+        """stretch the part, after rotating, so its bounding box has these x, y, z sizes (none: use scale)"""
+        scale: Annotated[float, Gt(0)] = 1.0
+        """uniform factor from file units to metres, used when size_m is none"""
         rotate_deg: tuple[float, float, float] = (0.0, 0.0, 0.0)
+        """rotations of the part about the fixed x, y, z axes, in that order"""
         table_xy_m: tuple[float, float] = (0.9, 0.0)
-        table_radius_m: float = 0.3
-        table_height_m: float = 0.7
+        """centre of the round table in the robot base frame (x forward); the part stands centred on it"""
+        table_radius_m: Annotated[float, Gt(0)] = 0.3
+        """radius of the table (an obstacle and occluder)"""
+        table_height_m: Annotated[float, Gt(0)] = 0.7
+        """height of the table top above the floor, where the part's lowest point rests"""
         ground: bool = True
+        """a floor plane at z = 0 that occludes and bounds the workspace"""
 
-        def __post_init__(self) -> None:
-            if self.size_m is not None and min(self.size_m) <= 0:
-                raise ValueError(f"size_m: sizes must be positive, got {list(self.size_m)}")
-            if self.scale <= 0:
-                raise ValueError(f"scale: must be positive, got {self.scale}")
-            if self.table_radius_m <= 0 or self.table_height_m <= 0:
-                raise ValueError("table_radius_m/table_height_m: must be positive")
+        def __post_init__(self) -> None:  # across fields
             if not self.file and self.size_m is None:
                 raise ValueError("size_m: give the box size (or a mesh file)")
 

@@ -15,7 +15,7 @@ from tqdm import tqdm
 
 from vcpp.atomic import atomic_open
 from vcpp.errors import InputFileError, MissionError
-from vcpp.options import Options
+from vcpp.options import Annotated, Ge, Options, option_help
 from vcpp.stages import StageBase
 
 from vcpp_calib.calibrate import (METHODS, FitSettings, check_enough, cross_validate, fit, folds,
@@ -35,24 +35,23 @@ class CalibrateCommand(StageBase):
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
         method: Literal["base-tool", "poe", "poe+gp-nopayload", "poe+gp"] = "poe+gp"
+        """what is identified: base and tool only, all POE joint frames, or POE plus a GP residual on the joints (and payload)"""
         kernel: Literal["thesis", "ard"] = "thesis"
+        """GP kernel: eq. 6.5 (one length scale) or one length scale per input"""
         per_output: bool = False
-        folds: int = 10
-        damping: float = 0.0
-        max_iterations: int = 50
-        gp_restarts: int = 0
+        """one set of GP hyperparameters per twist component (slower)"""
+        folds: Annotated[int, Ge(2)] = 10
+        """k of the k-fold cross-validation (the cross-validated error is always reported)"""
+        damping: Annotated[float, Ge(0)] = 0.0
+        """damped least-squares lambda of the POE identification (0: Gauss-Newton)"""
+        max_iterations: Annotated[int, Ge(1)] = 50
+        """most POE identification iterations"""
+        gp_restarts: Annotated[int, Ge(0)] = 0
+        """extra random starts of the GP hyperparameter fit"""
         compare: bool = False
+        """also cross-validate the other three methods in the report"""
         keep_gp: bool = False
-
-        def __post_init__(self) -> None:
-            if self.folds < 2:
-                raise ValueError("folds: at least 2 (the cross-validated error is always reported)")
-            if self.damping < 0:
-                raise ValueError("damping: must be >= 0")
-            if self.max_iterations < 1:
-                raise ValueError("max_iterations: must be >= 1")
-            if self.gp_restarts < 0:
-                raise ValueError("gp_restarts: must be >= 0")
+        """keep the GP residual even where it is worse than POE on held-out data"""
 
     def add_arguments(self, parser: argparse.ArgumentParser) -> None:
         d = self.Options()
@@ -64,24 +63,16 @@ class CalibrateCommand(StageBase):
         parser.add_argument("--robot", default=None, help="shipped robot (irb4400, the default)")
         parser.add_argument("--urdf", type=Path, default=None, help="URDF of any serial arm instead")
         parser.add_argument("--tool", default="tool0", help="frame whose pose was measured (default tool0)")
-        parser.add_argument("--method", choices=METHODS, default=d.method,
-                            help="what is identified: base and tool only, all POE joint frames, "
-                                 "or POE plus a GP residual on the joints (and payload)")
-        parser.add_argument("--kernel", choices=("thesis", "ard"), default=d.kernel,
-                            help="GP kernel: eq. 6.5 (one length scale) or one length scale per input")
-        parser.add_argument("--per-output", action="store_true",
-                            help="one set of GP hyperparameters per twist component (slower)")
-        parser.add_argument("--folds", type=int, default=d.folds, help="k-fold cross-validation (>= 2)")
-        parser.add_argument("--damping", type=float, default=d.damping,
-                            help="damped least-squares lambda of the POE identification (0: Gauss-Newton)")
-        parser.add_argument("--iterations", type=int, default=d.max_iterations,
-                            help="most POE identification iterations")
-        parser.add_argument("--gp-restarts", type=int, default=d.gp_restarts,
-                            help="extra random starts of the GP hyperparameter fit")
-        parser.add_argument("--compare", action="store_true",
-                            help="also cross-validate the other three methods in the report")
-        parser.add_argument("--keep-gp", action="store_true",
-                            help="keep the GP residual even where it is worse than POE on held-out data")
+        doc = lambda key: option_help(self.Options, key)  # meaning and allowed values, from Options
+        parser.add_argument("--method", choices=METHODS, default=d.method, help=doc("method"))
+        parser.add_argument("--kernel", choices=("thesis", "ard"), default=d.kernel, help=doc("kernel"))
+        parser.add_argument("--per-output", action="store_true", help=doc("per_output"))
+        parser.add_argument("--folds", type=int, default=d.folds, help=doc("folds"))
+        parser.add_argument("--damping", type=float, default=d.damping, help=doc("damping"))
+        parser.add_argument("--iterations", type=int, default=d.max_iterations, help=doc("max_iterations"))
+        parser.add_argument("--gp-restarts", type=int, default=d.gp_restarts, help=doc("gp_restarts"))
+        parser.add_argument("--compare", action="store_true", help=doc("compare"))
+        parser.add_argument("--keep-gp", action="store_true", help=doc("keep_gp"))
         parser.add_argument("--seed", type=int, default=0, help="random seed (folds, simulation, GP restarts)")
         parser.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
         sim = parser.add_argument_group("simulation")

@@ -26,7 +26,7 @@ class MultirotorOptions(Options):
     home_m: tuple[float, float, float] | None = None
     """take-off and landing point, local (east, north, up) metres (default: 10 m + clearance beyond the scene's south-west corner, on the ground)"""
     home_latlon_deg: LatLonDeg | None = None
-    """take-off point as (lat, lon) degrees instead of home_m"""
+    """take-off point as (lat, lon) degrees instead of home_m (none: home_m, or its default)"""
     cruise_speed_m_s: Annotated[float, Gt(0)] = 5.0
     """horizontal flight speed"""
     climb_speed_m_s: Annotated[float, Gt(0)] = 2.5
@@ -48,7 +48,7 @@ class MultirotorOptions(Options):
     geofence_m: Pairs | None = None
     """polygon of local (east, north) metres the vehicle must stay inside (none: no fence)"""
     geofence_latlon_deg: Pairs | None = None
-    """the geofence as (lat, lon) degrees instead of geofence_m"""
+    """the geofence as (lat, lon) degrees instead of geofence_m (none: geofence_m)"""
     battery_s: Annotated[float, Gt(0)] | None = None
     """flight time one battery allows; longer tours are split into sorties (none: one sortie)"""
     battery_reserve: Annotated[float, Interval(ge=0, lt=1)] = 0.2

@@ -44,7 +44,7 @@ class UniformPatcher(StageBase):
         edge_m: Annotated[float, Gt(0)] | None = None
         """patch size as the edge of an equilateral triangle of the patch area, overriding target_patches (none: from target_patches)"""
         target_patches: Annotated[int, Ge(1)] | None = 1500
-        """about this many patches over all target parts, counted after the left-out surface"""
+        """about this many patches over all target parts, counted after the left-out surface (none: edge_m sets the size)"""
         feature_deg: Annotated[float, Interval(gt=0, lt=180)] = 30.0
         """edges bending more than this dihedral angle bound smooth regions; no patch crosses one"""
         include_downward: bool = False

@@ -11,6 +11,7 @@ from typing import ClassVar
 import numpy as np
 
 from vcpp.errors import InputFileError
+from vcpp.options import Annotated, Gt
 from vcpp.stages import CheckReport, StageBase, StageContext
 from vcpp_recon.colmap_model import read_models
 from vcpp_recon.colmap_text import write_model_text
@@ -78,12 +79,9 @@ class ColmapChecker(StageBase):
     @dataclass(frozen=True, kw_only=True)
     class Options(ScoreOptions):
         positions_csv: str = ""
-        gps_error_m: float = 5.0
-
-        def __post_init__(self) -> None:
-            super().__post_init__()
-            if not self.gps_error_m > 0:
-                raise ValueError(f"gps_error_m: must be positive, got {self.gps_error_m}")
+        """CSV of where each photo was taken (name,lat_deg,lon_deg,alt_m or name,east_m,north_m,up_m); images are then matched to viewpoints by position (empty: by name)"""
+        gps_error_m: Annotated[float, Gt(0)] = 5.0
+        """how far a recorded photo position may be from its viewpoint (and the alignment's inlier radius)"""
 
     @staticmethod
     def conformance_subject(plan_dir: Path, tmp: Path) -> Path:

@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import ClassVar
 
 from vcpp.model.plan import Plan
-from vcpp.options import Options
+from vcpp.options import Annotated, Check, Options
 from vcpp.stages import StageBase
 from vcpp.planfile import viewpoint_id
 from vcpp_recon.colmap_text import write_model_text
@@ -22,14 +22,11 @@ class ColmapExporter(StageBase):
 
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
-        folder: str = "colmap"
-        image_ext: str = "jpg"
-
-        def __post_init__(self) -> None:
-            if not self.folder or Path(self.folder).is_absolute() or ".." in Path(self.folder).parts:
-                raise ValueError(f"folder: must be a relative folder inside the plan, got {self.folder!r}")
-            if not self.image_ext.isalnum():
-                raise ValueError(f"image_ext: letters and digits only, got {self.image_ext!r}")
+        folder: Annotated[str, Check(lambda f: bool(f) and not Path(f).is_absolute() and ".." not in Path(f).parts,
+                                     "a relative folder inside the plan")] = "colmap"
+        """folder, inside the plan folder, that the COLMAP text model is written to"""
+        image_ext: Annotated[str, Check(str.isalnum, "letters and digits only")] = "jpg"
+        """file extension of the image names the model refers to (<viewpoint id>.<image_ext>)"""
 
     def export(self, plan: Plan, out_dir: Path) -> list[Path]:
         ids = viewpoint_ids(plan)

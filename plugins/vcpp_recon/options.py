@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
-from vcpp.options import Options
+from vcpp.options import Annotated, Ge, Gt, Interval, MinLen, Options
 from vcpp_recon.evaluate import ScoreSettings
 from vcpp_recon.predict import RenderSettings
 from vcpp_recon.sfm import MapperSettings, Matching, SfmSettings
@@ -19,24 +19,22 @@ class ScoreOptions(Options):
     size (and angle_tolerance_deg); tau_ratios: surface distance thresholds as fractions of the
     target size; the min_* keys decide pass/fail."""
 
-    position_tolerance_ratio: float = 0.02
-    angle_tolerance_deg: float = 3.0
-    tau_ratios: tuple[float, ...] = (0.01, 0.02)
-    surface_samples: int = 20000
-    crop_margin_ratio: float = 0.05
-    min_registered_ratio: float = 0.9
-    min_placed_ratio: float = 0.9
-    min_recall: float = 0.5
-
-    def __post_init__(self) -> None:
-        _positive(self, "position_tolerance_ratio", "angle_tolerance_deg", "surface_samples")
-        if not self.tau_ratios or any(not 0 < t < 1 for t in self.tau_ratios):
-            raise ValueError(f"tau_ratios: need fractions in (0, 1), got {list(self.tau_ratios)}")
-        if self.crop_margin_ratio < 0:
-            raise ValueError(f"crop_margin_ratio: must be >= 0, got {self.crop_margin_ratio}")
-        for key in ("min_registered_ratio", "min_placed_ratio", "min_recall"):
-            if not 0 <= getattr(self, key) <= 1:
-                raise ValueError(f"{key}: must be in [0, 1], got {getattr(self, key)}")
+    position_tolerance_ratio: Annotated[float, Gt(0)] = 0.02
+    """a reconstructed camera counts as placed within this share of the target size (its bounding box's largest extent) of its viewpoint"""
+    angle_tolerance_deg: Annotated[float, Gt(0)] = 3.0
+    """a placed camera must also be within this angle of its viewpoint's orientation"""
+    tau_ratios: Annotated[tuple[Annotated[float, Interval(gt=0, lt=1)], ...], MinLen(1)] = (0.01, 0.02)
+    """surface distance thresholds tau for precision and recall, as shares of the target size (the largest decides min_recall)"""
+    surface_samples: Annotated[int, Gt(0)] = 20000
+    """area-uniform sample points on the patches for the recall"""
+    crop_margin_ratio: Annotated[float, Ge(0)] = 0.05
+    """sparse points outside the target's box grown by this share of the target size are left out of the precision"""
+    min_registered_ratio: Annotated[float, Interval(ge=0, le=1)] = 0.9
+    """pass only if at least this share of the images is registered in the model"""
+    min_placed_ratio: Annotated[float, Interval(ge=0, le=1)] = 0.9
+    """pass only if at least this share of the viewpoints has a placed camera"""
+    min_recall: Annotated[float, Interval(ge=0, le=1)] = 0.5
+    """pass only if the recall at the largest tau is at least this"""
 
     def score_settings(self) -> ScoreSettings:
         return ScoreSettings(
@@ -56,40 +54,46 @@ class ReconOptions(ScoreOptions):
     Debian ``colmap`` program, a second opinion scored the same way); keep_images keeps the
     synthetic images in the output folder."""
 
-    image_scale: float = 1.0
-    max_image_side_px: int = 1024
-    max_images: int = 400
-    texture_finest_px: float = 3.0
-    max_features: int = 2000
+    image_scale: Annotated[float, Interval(gt=0, le=1)] = 1.0
+    """images are rendered at this share of the plan camera's size"""
+    max_image_side_px: Annotated[int, Gt(0)] = 1024
+    """rendered images are shrunk further so that the longer side is at most this"""
+    max_images: Annotated[int, Ge(3)] = 400
+    """plans with more views are subsampled evenly along the visiting order"""
+    texture_finest_px: Annotated[float, Gt(0)] = 3.0
+    """finest detail of the synthetic surface texture, in pixels at the median viewing distance"""
+    max_features: Annotated[int, Gt(0)] = 2000
+    """SIFT features extracted per image, at most"""
     sift_upsample_below_px: int = 700
+    """SIFT starts on a 2x upsampled image only for renders whose longer side is below this"""
     matching: Matching = "auto"
-    exhaustive_max_images: int = 60
-    neighbours: int = 20
+    """image pairs matched: "exhaustive", "sequential" (neighbours along the visiting order), "spatial" (neighbours nearest planned position), "auto" (exhaustive up to exhaustive_max_images, else spatial)"""
+    exhaustive_max_images: Annotated[int, Gt(0)] = 60
+    """matching "auto": exhaustive matching up to this many images"""
+    neighbours: Annotated[int, Gt(0)] = 20
+    """images each image is matched with in sequential or spatial matching"""
     position_priors: bool = False
-    threads: int = 2
-    init_min_inliers: int = MapperSettings.init_min_inliers
-    init_min_tri_angle_deg: float = MapperSettings.init_min_tri_angle_deg
-    register_min_inliers: int = MapperSettings.register_min_inliers
-    register_min_inlier_ratio: float = MapperSettings.register_min_inlier_ratio
-    min_model_size: int = MapperSettings.min_model_size
-    repeats: int = 1
+    """the mapper also uses the planned positions (and spatial matching), so the model comes out metric"""
+    threads: Annotated[int, Gt(0)] = 2
+    """CPU threads for feature extraction and matching"""
+    init_min_inliers: Annotated[int, Gt(0)] = MapperSettings.init_min_inliers
+    """inlier matches needed to start a model (COLMAP's init_min_num_inliers)"""
+    init_min_tri_angle_deg: Annotated[float, Gt(0)] = MapperSettings.init_min_tri_angle_deg
+    """least triangulation angle of the initial image pair (COLMAP's init_min_tri_angle)"""
+    register_min_inliers: Annotated[int, Gt(0)] = MapperSettings.register_min_inliers
+    """inlier matches needed to register an image (COLMAP's abs_pose_min_num_inliers)"""
+    register_min_inlier_ratio: Annotated[float, Interval(ge=0, le=1)] = MapperSettings.register_min_inlier_ratio
+    """least share of an image's matches that must be inliers to register it (COLMAP's abs_pose_min_inlier_ratio)"""
+    min_model_size: Annotated[int, Ge(3)] = MapperSettings.min_model_size
+    """images a partial model needs to be kept and counted (COLMAP: 10; 3 is the least a similarity fits to)"""
+    repeats: Annotated[int, Gt(0)] = 1
+    """SfM runs with seeds seed, seed + 1, ...; the plan passes only if it passes in all"""
     rematch: bool = False
+    """each repeat also reruns the matching (its geometric verification), not only the mapper"""
     engine: Engine = "pycolmap"
+    """who runs SfM: pycolmap, or Debian's colmap program ("colmap-cli", a second opinion scored the same way)"""
     keep_images: bool = True
-
-    def __post_init__(self) -> None:
-        super().__post_init__()
-        if not 0 < self.image_scale <= 1:
-            raise ValueError(f"image_scale: must be in (0, 1], got {self.image_scale}")
-        _positive(self, "max_image_side_px", "texture_finest_px", "max_features", "neighbours",
-                  "threads", "exhaustive_max_images", "init_min_inliers", "init_min_tri_angle_deg",
-                  "register_min_inliers", "repeats")
-        if not 0 <= self.register_min_inlier_ratio <= 1:
-            raise ValueError(f"register_min_inlier_ratio: must be in [0, 1], got {self.register_min_inlier_ratio}")
-        if self.min_model_size < 3:
-            raise ValueError(f"min_model_size: need at least 3 images, got {self.min_model_size}")
-        if self.max_images < 3:
-            raise ValueError(f"max_images: need at least 3 images, got {self.max_images}")
+    """keep the rendered images in the output folder"""
 
     def render_settings(self) -> RenderSettings:
         return RenderSettings(image_scale=self.image_scale, max_image_side_px=self.max_image_side_px,
@@ -111,8 +115,3 @@ class ReconOptions(ScoreOptions):
                                register_min_inlier_ratio=self.register_min_inlier_ratio,
                                min_model_size=self.min_model_size))
 
-
-def _positive(options: Options, *keys: str) -> None:
-    for key in keys:
-        if not getattr(options, key) > 0:
-            raise ValueError(f"{key}: must be positive, got {getattr(options, key)}")

@@ -38,6 +38,11 @@ class Stage(Protocol):
 
     def __init__(self, options: Any) -> None: ...
 
+    def describe(self) -> Mapping[str, Any]:
+        """What plan.json's ``stages`` records for this stage; ``StageBase`` derives it from the
+        options (name + every option's value), so a stage writes it only to add more."""
+        ...
+
 
 class StageBase:
     """Convenience base: stores the parsed options."""

@@ -92,15 +92,15 @@ def test_completeness_colours_run_red_to_green():
 
 @pytest.mark.parametrize("table, message", [
     ({"image_scale": 0.0}, "image_scale: must be in"),
-    ({"tau_ratios": [0.01, 1.5]}, "tau_ratios: need fractions"),
+    ({"tau_ratios": [0.01, 1.5]}, r"tau_ratios\[1\]: must be in \(0, 1\), got 1.5"),
     ({"matching": "vocab"}, "is not one of"),
-    ({"max_images": 2}, "max_images: need at least 3"),
+    ({"max_images": 2}, "max_images: must be >= 3, got 2"),
     ({"min_recall": 2.0}, "min_recall: must be in"),
-    ({"threads": 0}, "threads: must be positive"),
+    ({"threads": 0}, "threads: must be > 0, got 0"),
     ({"colour": 1}, "unknown key 'colour'"),
     ({"engine": "meshroom"}, "is not one of"),
-    ({"repeats": 0}, "repeats: must be positive"),
-    ({"min_model_size": 2}, "min_model_size: need at least 3"),
+    ({"repeats": 0}, "repeats: must be > 0, got 0"),
+    ({"min_model_size": 2}, "min_model_size: must be >= 3, got 2"),
     ({"register_min_inlier_ratio": 1.5}, "register_min_inlier_ratio: must be in"),
 ])
 def test_impossible_options_are_refused_with_the_key(table, message):

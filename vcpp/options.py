@@ -42,7 +42,9 @@ O = TypeVar("O")
 
 @dataclasses.dataclass(frozen=True)
 class Check(BaseMetadata):
-    """A constraint no bound can say: ``test(value)`` must hold; ``says`` completes 'must be ...'."""
+    """A constraint no bound can say: ``test(value)`` must hold; ``says`` completes 'must be ...'.
+    Give ``test`` as a module-level function (or a builtin): a lambda in an annotation of a
+    class sees the class namespace as its globals (``typing.get_type_hints``), not the module's."""
 
     test: Callable[[Any], bool]
     says: str

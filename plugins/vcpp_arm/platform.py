@@ -21,6 +21,10 @@ from .trajectory import build_cycle
 from .travel import ArmTravel
 
 
+def is_empty_or_xyz(values: tuple) -> bool:
+    return len(values) in (0, 3)
+
+
 class ArmPlatform(StageBase):
     """IK + collision filter, configuration clusters, lazy motion-planned travel times, and the
     ruckig-timed cycle home -> viewpoints -> home (Route.extras["joint_trajectory"])."""
@@ -47,7 +51,7 @@ class ArmPlatform(StageBase):
         """sensor orientation in the flange frame as roll, pitch, yaw"""
         sensor_box_m: tuple[Annotated[float, Ge(0)], Annotated[float, Ge(0)], Annotated[float, Ge(0)]] = (0.16, 0.10, 0.26)
         """sizes of the collision box around the sensor, in the sensor frame's x, y, z"""
-        sensor_box_center_m: Annotated[tuple[float, ...], Check(lambda v: len(v) in (0, 3), "empty or x, y, z")] = ()
+        sensor_box_center_m: Annotated[tuple[float, ...], Check(is_empty_or_xyz, "empty or x, y, z")] = ()
         """centre of that box in the sensor frame (empty: behind the optics)"""
         home_deg: tuple[float, ...] = ()
         """joint angles where every cycle starts and ends (empty: (0, 0, 0, 0, 30, 0) for the bundled arm, else zeros)"""

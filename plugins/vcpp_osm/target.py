@@ -28,6 +28,14 @@ from vcpp_osm.zone import Selection, elements_near
 HELSINKI = Path(__file__).resolve().parents[3] / "shared" / "data" / "osm" / "helsinki" / "Helsinki.osm.pbf"
 
 
+def is_area(ring: tuple) -> bool:
+    return len(ring) == 0 or len(ring) >= 3
+
+
+def is_bbox(b: tuple) -> bool:
+    return -90 <= b[0] < b[2] <= 90 and -180 <= b[1] < b[3] <= 180
+
+
 class OsmTarget(StageBase):
     """Footprints from OSM XML / PBF, Overpass JSON or GeoJSON, extruded to their tagged heights.
 
@@ -59,12 +67,9 @@ class OsmTarget(StageBase):
         """every building within radius_m of this [lat, lon] is a target (none: no point)"""
         radius_m: Annotated[float, Ge(0)] = 0.0
         """distance from point_latlon_deg to a building's footprint that makes it a target (0: the footprints containing the point)"""
-        area_latlon_deg: Annotated[tuple[LatLonDeg, ...], Check(lambda a: len(a) == 0 or len(a) >= 3,
-                                                                 "empty or a polygon of at least 3 [lat, lon] points")] = ()
+        area_latlon_deg: Annotated[tuple[LatLonDeg, ...], Check(is_area, "empty or a polygon of at least 3 [lat, lon] points")] = ()
         """every building with a point inside this polygon of [lat, lon] is a target (empty: no area)"""
-        bbox_latlon_deg: Annotated[tuple[float, float, float, float], Check(
-            lambda b: -90 <= b[0] < b[2] <= 90 and -180 <= b[1] < b[3] <= 180,
-            "[south, west, north, east] in degrees")] | None = None
+        bbox_latlon_deg: Annotated[tuple[float, float, float, float], Check(is_bbox, "[south, west, north, east] in degrees")] | None = None
         """the target area as a box [south, west, north, east] instead of area_latlon_deg (none: no box)"""
         obstacle_margin_m: Annotated[float, Ge(0)] = 30.0
         """every other building within this distance of a target is modelled as an obstacle"""

@@ -14,6 +14,10 @@ from vcpp_recon.colmap_text import write_model_text
 from vcpp_recon.names import image_name
 
 
+def is_inside_plan(folder: str) -> bool:
+    return bool(folder) and not Path(folder).is_absolute() and ".." not in Path(folder).parts
+
+
 class ColmapExporter(StageBase):
     """Writes ``<folder>/cameras.txt, images.txt, points3D.txt``; image names are
     ``<viewpoint id>.<image_ext>`` in visiting order (COLMAP image ids 1..n)."""
@@ -22,8 +26,7 @@ class ColmapExporter(StageBase):
 
     @dataclass(frozen=True, kw_only=True)
     class Options(Options):
-        folder: Annotated[str, Check(lambda f: bool(f) and not Path(f).is_absolute() and ".." not in Path(f).parts,
-                                     "a relative folder inside the plan")] = "colmap"
+        folder: Annotated[str, Check(is_inside_plan, "a relative folder inside the plan")] = "colmap"
         """folder, inside the plan folder, that the COLMAP text model is written to"""
         image_ext: Annotated[str, Check(str.isalnum, "letters and digits only")] = "jpg"
         """file extension of the image names the model refers to (<viewpoint id>.<image_ext>)"""

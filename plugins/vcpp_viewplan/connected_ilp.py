@@ -8,7 +8,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from vcpp.options import Annotated, Ge, Gt, Options
+from vcpp.options import Annotated, Ge, Gt
 from vcpp.stages.base import StageBase, StageContext
 from vcpp.stages.solver import CoverProblem, Selection
 

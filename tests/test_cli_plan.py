@@ -40,6 +40,12 @@ def test_bad_mission_is_one_line_exit_2_no_output(tmp_path, capsys):
     assert not out.exists()
 
 
+def test_declared_option_range_is_one_line_exit_2_no_output(tmp_path, capsys):
+    code, io, out = plan(tmp_path, BOX.replace("distance_m = 12.0", "distance_m = -12.0"), capsys)
+    assert code == 2 and io.err.strip() == "vcpp: error: sampler.distance_m: must be > 0 m, got -12.0"
+    assert not out.exists()
+
+
 def test_unknown_stage_lists_installed(tmp_path, capsys):
     code, io, out = plan(tmp_path, BOX.replace('name = "offset"', 'name = "ofset"'), capsys)
     assert code == 2 and "sampler.name: no sampler named 'ofset' is installed (did you mean 'offset'?) (installed:" in io.err

@@ -47,13 +47,14 @@ def instantiate(cls: type, options: dict | None = None) -> Any:
 
 def check_options(cls: type) -> None:
     """O1: every option has its one line of meaning (an attribute docstring or ``help``);
-    O2: an option that accepts none says what none means ('none: ...' or 'default: ...')."""
+    O2: an option that accepts none says what none (a key left out) means ('none: ...',
+    'unset: ...' or 'default: ...')."""
     for doc in option_docs(cls.Options):
         if not doc.help:
             _fail("O1", cls, f"option '{doc.name}' has no meaning: write a docstring line under the field")
-        if "none" in doc.type.split(" | ") and not ("none" in doc.help.lower() or "default:" in doc.help):
+        if "none" in doc.type.split(" | ") and not any(w in doc.help.lower() for w in ("none", "unset", "default:")):
             _fail("O2", cls, f"option '{doc.name}' accepts none but its meaning does not say what none "
-                             "means ('(none: ...)' or '(default: ...)')")
+                             "means ('(none: ...)', '(unset: ...)' or '(default: ...)')")
 
 
 def context(seed: int = 0, mission_dir: Path | None = None) -> StageContext:

@@ -50,7 +50,7 @@ def test_poe_only_method_and_urdf_option(simulated, tmp_path):
 
 
 @pytest.mark.parametrize("argv, message", [
-    (["--method", "poe", "--folds", "0"], "folds: at least 2"),
+    (["--method", "poe", "--folds", "0"], "calibrate: folds: must be >= 2, got 0"),
     (["--tool", "nope"], "no frame 'nope'"),
     (["--robot", "kuka"], "unknown robot 'kuka'"),
 ])

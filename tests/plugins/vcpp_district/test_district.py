@@ -166,7 +166,7 @@ def test_vcpp_plan_of_the_district_mission_runs_it_on_dask_and_gets_the_serial_p
 
 
 @pytest.mark.parametrize("table, message", [
-    ("workers = 0", "district: workers: must be >= 1, got 0"),
+    ("workers = 0", "district.workers: must be >= 1, got 0"),
     ("reach_m = 5.0", "district.reach_m: 5 m is less than the camera's depth_max_m + the platform's clearance_m (33 m)"),
     ("schedular = 'serial'", "unknown key 'schedular'"),
 ])

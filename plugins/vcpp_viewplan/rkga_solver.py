@@ -9,10 +9,9 @@ from typing import ClassVar
 
 import numpy as np
 
+from vcpp.options import Annotated, Ge, Interval
 from vcpp.stages.base import StageBase, StageContext
 from vcpp.stages.solver import CoverProblem, Selection
-
-from vcpp.options import Annotated, Ge, Interval
 
 from vcpp_algorithms.rkga import GaParameters, RkgaConfig, StallGenerations, TimeLimit, keys_for_order, minimise
 from vcpp_algorithms.multicover import CoverTarget, as_csr, prune

@@ -67,8 +67,8 @@ class ArmPlatform(StageBase):
         """least distance kept between the arm's own links"""
         check_step_deg: Annotated[float, Gt(0)] = 1.0
         """joint-space step at which a motion is checked for collisions"""
-        rrt_timeout_s: Annotated[float, Gt(0)] = 2.0
-        """time the sampling-based planner may spend on one motion that the straight joint path cannot make"""
+        rrt_timeout_s: Annotated[float, Gt(0)] = 60.0
+        """safety stop (s) for one RRT-connect attempt; its budget is 5000 iterations (motion.RRT_ITERATIONS), so a motion does not depend on load; an attempt stopped by this clock is counted in motions.timeouts"""
         ik: Literal["auto", "numeric"] = "auto"
         """inverse kinematics: analytic when the arm's geometry allows it ("auto"), or always numeric"""
         ik_restarts: Annotated[int, Ge(1)] = 16

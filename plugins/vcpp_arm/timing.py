@@ -103,11 +103,13 @@ def sample(segments: list[Segment], times_s: np.ndarray, q_rest: np.ndarray) -> 
 
 
 def plan_blended(waypoints: np.ndarray, lim: Limits, free_segment, start_s: float = 0.0,
-                 through_share: float = 0.5) -> list[Segment] | None:
+                 through_share: float = 0.5, lower: np.ndarray | None = None,
+                 upper: np.ndarray | None = None) -> list[Segment] | None:
     """A polyline timed without stopping at inner waypoints: each joint keeps moving through a
     waypoint (at ``through_share`` of its speed limit) where both neighbouring segments move it the
-    same way. The motion then leaves the checked polyline, so ``free_segment(qa, qb)`` must accept
-    every piece between samples; None when it does not (use ``plan_path`` then)."""
+    same way. The motion then leaves the checked polyline (ruckig may even back up to gain speed),
+    so ``free_segment(qa, qb)`` must accept every piece between samples and every joint's exact
+    extrema must stay within ``lower``/``upper``; None when not (use ``plan_path`` then)."""
     if len(waypoints) <= 2:
         return None
     n = waypoints.shape[1]
@@ -127,11 +129,18 @@ def plan_blended(waypoints: np.ndarray, lim: Limits, free_segment, start_s: floa
         if ruckig.Ruckig(n).calculate(inp, traj) not in (ruckig.Result.Working, ruckig.Result.Finished):
             return None
         seg = Segment(traj, t, waypoints[k].copy(), waypoints[k + 1].copy())
-        if not _trajectory_free(seg, free_segment):
+        if not (_within(traj, lower, upper) and _trajectory_free(seg, free_segment)):
             return None
         segments.append(seg)
         t += seg.duration_s
     return segments
+
+
+def _within(traj: ruckig.Trajectory, lower: np.ndarray | None, upper: np.ndarray | None) -> bool:
+    """Every joint's exact position extrema (ruckig's) within the limits (no limits: True)."""
+    if lower is None or upper is None:
+        return True
+    return all(lo <= e.min and e.max <= hi for e, lo, hi in zip(traj.position_extrema, lower, upper))
 
 
 def _trajectory_free(seg: Segment, free_segment, samples_per_s: int = 200) -> bool:
@@ -140,10 +149,12 @@ def _trajectory_free(seg: Segment, free_segment, samples_per_s: int = 200) -> bo
     return all(free_segment(a, b) for a, b in zip(pts[:-1], pts[1:]))
 
 
-def time_path(waypoints: np.ndarray, lim: Limits, free_segment, start_s: float = 0.0) -> list[Segment]:
-    """The faster of blended (when collision-free) and rest-to-rest timing of a polyline."""
+def time_path(waypoints: np.ndarray, lim: Limits, free_segment, start_s: float = 0.0,
+              lower: np.ndarray | None = None, upper: np.ndarray | None = None) -> list[Segment]:
+    """The faster of blended (when collision-free and within the joint limits) and rest-to-rest
+    timing of a polyline."""
     rest = plan_path(waypoints, lim, start_s)
-    blended = plan_blended(waypoints, lim, free_segment, start_s)
+    blended = plan_blended(waypoints, lim, free_segment, start_s, lower=lower, upper=upper)
     if blended is None:
         return rest
     rest_s = sum(s.duration_s for s in rest)

@@ -117,13 +117,7 @@ def test_uav_plan_renders_with_uncovered_patches_in_red(tmp_path, capsys):
 @needs_chromium
 @pytest.mark.slow
 def test_arm_plan_renders(tmp_path, capsys):
-    path, out = MISSIONS / "40_arm_fixed_table.toml", tmp_path / "plan"
-    code = main(["plan", str(path), "-o", str(out), "--quiet"])
-    if code == 2 and "interpolation of the points" in capsys.readouterr().err:
-        # known defect (issue #19): in a long pytest worker mission 40's export can exceed its own
-        # jerk/acceleration re-check (ns-stamp artefact); the exporter refuses, nothing to render
-        pytest.xfail("mission 40's trajectory export refused its own plan (issue #19)")
-    assert code in (0, 1)
+    out = plan(tmp_path, "40_arm_fixed_table.toml")
     assert main(["view", str(out), "-o", str(tmp_path / "view"), "--png", "--size", "900x600"]) == 0
     assert (tmp_path / "view" / "plan.png").is_file()
     assert Image.open(tmp_path / "view" / "plan.png").size == (900, 600)

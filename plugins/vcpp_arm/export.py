@@ -54,12 +54,12 @@ def write_trajectory_files(route, out_dir: Path, rate_hz: float, ros_rate_hz: fl
     """The four trajectory files plus arm_cell.json and the URDF copy, for an arm Route."""
     cycle = route.extras["joint_trajectory"]
     t, q, v, a = cycle.sample(rate_hz, knots=True)
-    ros = cycle.sample(ros_rate_hz, knots=True)
+    ros = cycle.sample(ros_rate_hz, knots=True, stamp_ns=True)
     names = list(cycle.joint_names)
     cell = route.extras["cell"]
     lower, upper = np.array(cell["lower_rad"]), np.array(cell["upper_rad"])
     checks = {"points": worst_ratios(t, q, v, a, lower, upper, cycle.limits),
-              "ros_points": worst_ratios(*ros, lower, upper, cycle.limits)}
+              "ros_points": worst_ratios(*ros, lower, upper, cycle.limits, stamp_s=ROS_STAMP_S)}
     _refuse_violations(checks)
     doc = _document(route, cycle, rate_hz, t, q, v, a, covered_ratio)
     doc |= {"controller_rate_hz": CONTROLLER_RATE_HZ, "ros_rate_hz": ros_rate_hz, "interpolation_check": checks}
@@ -72,23 +72,18 @@ def write_trajectory_files(route, out_dir: Path, rate_hz: float, ros_rate_hz: fl
     return files + write_cell(route.extras["cell"], out_dir)
 
 
-INTERPOLATION_TOL = {"position_excess_rad": 1e-9, "velocity": 1e-6, "acceleration": 1e-6, "jerk": 1e-2}
-"""Excess tolerated on re-interpolation (relative, position in rad): time stamps are whole
-nanoseconds, so a point may sit up to 0.5 ns off a jerk switch; the interpolated jerk, third
-derivative over spans down to 10 us, feels that most (measured up to 7e-6 quintic on mission 60
-and 1.03e-3 cubic on mission 40 for a tour found under load, which the old 1e-4 refused). Jerk
-limits are wear limits, not hard ones; position, velocity and acceleration stay exact. Dropping
-grid points within ~1 ms of a switch would remove the artefact instead (not done yet)."""
+ROS_STAMP_S = 0.5e-9
+"""A ROS time stamp holds whole nanoseconds: a jerk switch may sit up to this far inside a span."""
 
 
 def _refuse_violations(checks: dict) -> None:
+    """Refuse unless every interpolation holds every limit (exactly, up to ``float_allowance``)."""
     for points, methods in checks.items():
         for method, ratios in methods.items():
-            bad = {k: r for k, r in ratios.items() if (r > INTERPOLATION_TOL[k] if k.endswith("_rad")
-                                                       else r > 1.0 + INTERPOLATION_TOL[k])}
-            if bad:
+            if not ratios["held"]:
+                worst = {k: r for k, r in ratios.items() if k != "held"}
                 raise UnsafePlanError(f"arm-trajectory: {method} interpolation of the {points} at "
-                                      f"{CONTROLLER_RATE_HZ:g} Hz exceeds limits: {bad}")
+                                      f"{CONTROLLER_RATE_HZ:g} Hz exceeds limits: {worst}")
 
 
 def ros_yaml(names: list[str], t: np.ndarray, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> str:

@@ -29,17 +29,24 @@ class CycleTrajectory:
         last_scan = self.scan_times_s[-1] + self.inspection_s if len(self.scan_times_s) else 0.0
         return float(max(end, last_scan))
 
-    def sample(self, rate_hz: float, knots: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    def sample(self, rate_hz: float, knots: bool = False, stamp_ns: bool = False
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Times (k,) and positions, velocities, accelerations (k, n) at ``rate_hz``; the end
-        time is always included. ``knots``: also every time the jerk of some joint switches
-        (whole nanoseconds, as a ROS time stamp holds them), so that between two samples every
-        joint is one cubic polynomial: cubic (position + velocity) and quintic (+ acceleration)
-        interpolation of the samples then reproduce the timed motion and hold its limits."""
+        time is always included. ``knots``: also every time the jerk of some joint switches, so
+        that between two samples every joint is one cubic polynomial (cubic and quintic
+        interpolation of the samples then reproduce the motion), and no grid time within
+        ``GRID_CLEAR_S`` of a switch (it would only add a span too short for float64 data, see
+        interpolation.py). ``stamp_ns``: every time rounded to whole nanoseconds (what a ROS
+        time stamp holds) before sampling, so the values belong to the stamps."""
         dt = 1.0 / rate_hz
         times = np.arange(0.0, self.duration_s, dt)
         times = np.append(times, self.duration_s) if not len(times) or times[-1] < self.duration_s - 1e-12 else times
+        rounded = (lambda x: np.round(x * 1e9) / 1e9) if stamp_ns else (lambda x: x)  # noqa: E731
         if knots:
-            times = _merge(np.round(np.concatenate([times, self.knots_s()]) * 1e9) / 1e9, self.duration_s)
+            switches = _merge(rounded(self.knots_s()), rounded(self.duration_s))
+            times = np.union1d(switches, _clear_of(rounded(times), switches, min(GRID_CLEAR_S, 0.25 * dt)))
+        else:
+            times = rounded(times)
         q, v, a = sample(list(self.segments), times, self.home)
         return times, q, v, a
 
@@ -57,20 +64,30 @@ class CycleTrajectory:
         return np.array(out)
 
 
-MIN_GAP_S = 1e-5
-"""Samples closer than this are merged: with 17-digit numbers, shorter spans would let rounding
-dominate an interpolated acceleration (eps * q / h^2); a phase this short changes it < 0.1 %."""
+SAME_SWITCH_S = 1e-7
+"""Switch times closer than this are one switch computed twice (a segment's end and its last
+phase's end differ by float rounding); every ruckig phase of missions 40/41 lasts >= 12 us."""
+GRID_CLEAR_S = 1e-3
+"""Grid times closer than this to a switch are left out (at most a quarter grid step)."""
 
 
 def _merge(times: np.ndarray, end_s: float) -> np.ndarray:
     times = np.unique(np.clip(times, 0.0, end_s))
     keep = [times[0]]
     for t in times[1:]:
-        if t - keep[-1] >= MIN_GAP_S:
+        if t - keep[-1] >= SAME_SWITCH_S:
             keep.append(t)
     if keep[-1] != times[-1]:
         keep[-1] = times[-1]  # the end stamp stays exact
     return np.array(keep)
+
+
+def _clear_of(grid: np.ndarray, switches: np.ndarray, gap_s: float) -> np.ndarray:
+    """The grid times at least ``gap_s`` from every switch (``switches`` sorted)."""
+    i = np.searchsorted(switches, grid)
+    before = np.abs(grid - switches[np.clip(i - 1, 0, len(switches) - 1)])
+    after = np.abs(switches[np.clip(i, 0, len(switches) - 1)] - grid)
+    return grid[np.minimum(before, after) >= gap_s]
 
 
 def build_cycle(travel, nodes: np.ndarray, joint_names: list[str], limits: Limits) -> CycleTrajectory:

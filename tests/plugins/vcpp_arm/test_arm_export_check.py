@@ -127,3 +127,47 @@ def test_plain_20_hz_samples_would_break_the_acceleration_limit(plan_dir):
     t, q, v, a = cycle.sample(20.0)
     _, _, acc = _hermite(t, q, v, None, np.arange(0.0, t[-1], 1e-3))
     assert (np.abs(acc) / cycle.limits.acceleration).max() > 1.01
+
+
+@pytest.mark.parametrize("after_grid_s", [3e-6, 12e-6, 3e-4])
+def test_a_jerk_switch_microseconds_after_a_grid_time_is_kept_and_the_points_hold(cell_arm, limits, after_grid_s):
+    """The defect seen under load on mission 40: a jerk switch a few microseconds after a 100 Hz
+    grid time was merged away (the span then held a switch: quintic jerk over by up to 7 %) or
+    left a 10 us span (float noise: cubic jerk over by 1 %). Now the switch is kept, grid times
+    within 1 ms of it are left out, and every interpolation holds the limits."""
+    from vcpp_arm.interpolation import worst_ratios
+    from vcpp_arm.timing import plan_segment
+    from vcpp_arm.trajectory import GRID_CLEAR_S, CycleTrajectory
+
+    qa, qb = np.deg2rad([0, 0, 0, 0, 30, 0]), np.deg2rad([60, 20, -15, 90, 40, -120])
+    probe = plan_segment(qa, qb, limits)
+    first_switch = float(probe.trajectory.profiles[0][0].t[0])  # end of the first jerk phase
+    start = 0.5 + (0.01 - first_switch % 0.01) + after_grid_s   # switch lands after_grid_s past a grid time
+    seg = plan_segment(qa, qb, limits, start_s=start)
+    cycle = CycleTrajectory(joint_names=tuple(f"joint_{i}" for i in range(1, 7)), segments=(seg,),
+                            scan_times_s=np.array([start + seg.duration_s]), inspection_s=0.2, home=qa,
+                            configurations=qb[None, :], limits=limits, leg_bounds=((0, 1),),
+                            leg_durations_s=(seg.duration_s,))
+    switch = start + first_switch
+    for rate, stamp in ((100.0, 0.0), (20.0, 0.5e-9)):
+        t, q, v, a = cycle.sample(rate, knots=True, stamp_ns=bool(stamp))
+        assert np.min(np.abs(t - switch)) <= stamp + 1e-12          # the switch is a point
+        near = t[(np.abs(t - switch) < GRID_CLEAR_S) & (np.abs(t - switch) > 1e-7)]
+        assert len(near) == 0, near - switch                         # no grid time next to it
+        ratios = worst_ratios(t, q, v, a, cell_arm.lower_rad, cell_arm.upper_rad, limits, stamp_s=stamp)
+        for method, r in ratios.items():
+            assert r["held"], (rate, method, r)
+            # raw excess: float noise, plus for ns stamps the sliver of a phase (2 j * 0.5 ns)
+            assert r["acceleration"] <= 1 + (1e-7 if stamp else 1e-9) and r["jerk"] <= 1 + 1e-6, (rate, method, r)
+        assert ratios["quintic"]["acceleration"] > 0.99  # the motion does reach its limits
+
+
+def test_the_limit_check_refuses_points_that_skip_the_switches(cell_arm, limits):
+    """The same check fails a trajectory sampled at 20 Hz without its switches (it can fail)."""
+    from vcpp_arm.interpolation import worst_ratios
+    from vcpp_arm.demo import demo_route
+
+    cycle = demo_route()[3].extras["joint_trajectory"]
+    t, q, v, a = cycle.sample(20.0)
+    ratios = worst_ratios(t, q, v, a, cell_arm.lower_rad, cell_arm.upper_rad, cycle.limits)
+    assert not ratios["cubic"]["held"] and ratios["cubic"]["acceleration"] > 1.01

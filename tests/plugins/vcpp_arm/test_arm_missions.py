@@ -42,3 +42,26 @@ def test_arm_mission_end_to_end(mission, dof, tmp_path, recheck_coverage):
     from .conftest import assert_interpolation_holds
 
     assert_interpolation_holds(tmp_path)  # CSV, JSON, ROS YAML; cubic and quintic at 1 kHz
+
+
+@pytest.mark.slow
+def test_mission_40_plans_the_same_after_other_motion_planning_in_the_process(tmp_path):
+    """Same mission + seed = same plan: mission 40 planned by the CLI, then (after a cell with
+    other configurations planned RRT-connect motions in this process) planned again; the
+    plan.json fingerprints (clocks removed) agree, and both exports passed their own checks."""
+    import sys
+
+    from vcpp.cli import main
+    from vcpp_arm.demo import demo_route
+
+    sys.path.insert(0, str(MISSIONS.parent / "tools"))
+    from plan_fingerprint import fingerprint
+
+    def plan_once(name):
+        assert main(["plan", str(MISSIONS / "40_arm_fixed_table.toml"), "-o", str(tmp_path / name), "--quiet"]) == 0
+        return fingerprint(json.loads((tmp_path / name / "plan.json").read_text()))
+
+    first = plan_once("first")
+    demo_route({"tool_rpy_deg": [0, -30, 0], "cluster_size": 4}, seed=3)  # other motions, other seeds
+    second = plan_once("second")
+    assert first["sha256"] == second["sha256"], sorted(k for k in first["keys"] if first["keys"][k] != second["keys"].get(k))

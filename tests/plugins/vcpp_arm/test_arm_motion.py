@@ -29,9 +29,9 @@ def test_rrt_connect_path_is_valid_when_the_straight_one_collides(checker, limit
 def test_shortcutting_never_lengthens_and_keeps_validity(checker, limits, blocked_pair):
     qa, qb = blocked_pair
     planner = MotionPlanner(checker, limits, np.random.default_rng(2), step_rad=0.01, shortcut_rounds=0)
-    raw = planner.rrt_connect(qa, qb)
+    raw = planner.rrt_connect(qa, qb, seed=3)
     assert raw is not None and planner.valid(raw)
-    short = planner.shortcut(raw)
+    short = planner.shortcut(raw, np.random.default_rng(4))
     assert len(short) <= len(raw) and planner.valid(short)
     assert planner.path_time_s(short) <= planner.path_time_s(raw) + 1e-9
 
@@ -59,7 +59,7 @@ def test_detours_are_timed_through_their_waypoints_when_that_stays_free(checker,
 
     qa, qb = blocked_pair
     planner = MotionPlanner(checker, limits, np.random.default_rng(1), step_rad=0.01, shortcut_rounds=0)
-    path = planner.rrt_connect(qa, qb)
+    path = planner.rrt_connect(qa, qb, seed=1)
     assert path is not None and len(path) >= 3
     free = lambda a, b: checker.segment_free(a, b, 0.01)  # noqa: E731
     blended = plan_blended(path, limits, free)
@@ -107,3 +107,29 @@ def test_dense_bound_queries_match_the_pairwise_formula(checker, limits):
     assert np.array_equal(travel.lower_bound_s(a, b), direct)  # the cached all-pairs table
     assert travel.all_bounds_s().shape == (31, 31)
     assert np.array_equal(travel.lower_bound_s(a[:3], b[:3]), direct[:3])
+
+
+def test_a_motion_depends_only_on_its_ends_not_on_what_ran_before(checker, limits, blocked_pair):
+    """OMPL's generator is process-wide: re-seeded per pair, an RRT-connect motion is the same
+    whether or not other motions were planned first in the process."""
+    qa, qb = blocked_pair
+    first = MotionPlanner(checker, limits, np.random.default_rng(7), step_rad=0.01).connect(qa, qb)
+    other = MotionPlanner(checker, limits, np.random.default_rng(8), step_rad=0.01)
+    assert other.connect(qb, qa) is not None and other.stats["rrt"] == 1  # OMPL used in between
+    again = MotionPlanner(checker, limits, np.random.default_rng(7), step_rad=0.01)
+    assert np.array_equal(again.connect(qa, qb), first) and again.stats["timeouts"] == 0
+
+
+def test_blended_timing_that_backs_up_past_a_joint_limit_is_refused():
+    """ruckig may back a joint up to gain speed for a through-velocity: the exact extrema are
+    checked (turntable tours of mission 41 left the +-180 deg limit by 0.41 rad this way)."""
+    from vcpp_arm.timing import Limits, plan_blended, time_path
+
+    lim = Limits(velocity=np.array([6.98]), acceleration=np.array([10.0]), jerk=np.array([100.0]))
+    path = np.array([[0.0], [0.3], [0.6]])
+    free = lambda a, b: True  # noqa: E731
+    loose = plan_blended(path, lim, free)
+    assert loose is not None and loose[0].trajectory.position_extrema[0].min < -0.1  # it does back up
+    assert plan_blended(path, lim, free, lower=np.array([-0.1]), upper=np.array([1.0])) is None
+    rest = time_path(path, lim, free, lower=np.array([-0.1]), upper=np.array([1.0]))
+    assert all(s.trajectory.position_extrema[0].min >= -1e-12 for s in rest)

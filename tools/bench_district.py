@@ -1,8 +1,9 @@
 """Benchmark district planning: >= 50 Helsinki buildings end to end on an embedded Dask
-LocalCluster (time per stage), the sub-problem phase on 1 and 2 workers (parallel efficiency),
-and a projection for 1,000 buildings on 32 workers from the measured per-building cost.
+LocalCluster (time per stage), why patches stay unseen, the sub-problem phase on 1 and 2 workers
+(parallel efficiency), and a projection for 1,000 buildings on 32 workers from the measured
+per-building cost. Each run appends one record (with the load average) to the JSON-lines file:
 
-    python tools/bench_district.py --json tools/results/district.json
+    nice -n 10 python tools/bench_district.py --repeats 2
 """
 
 from __future__ import annotations
@@ -10,7 +11,9 @@ from __future__ import annotations
 import argparse
 import hashlib
 import json
+import os
 import statistics
+import subprocess
 import time
 from pathlib import Path
 
@@ -25,7 +28,16 @@ HELSINKI = ROOT.parent / "shared" / "data" / "osm" / "helsinki" / "Helsinki.osm.
 BBOX = [60.1650, 24.9420, 60.1690, 24.9500]  # around the Esplanadi: 86 buildings in 22 blocks
 
 
-def mission(target_patches: int):
+SAMPLERS = {  # --sampler: the mission's sampler table, and the [district] fallback_sampler
+    "offset": ({"name": "offset", "distance_m": 12.0}, None),
+    "dilation": ({"name": "dilation", "count": 400, "depth_min_m": 4.0, "depth_max_m": 20.0}, None),
+    "offset+dilation": ({"name": "offset", "distance_m": 12.0},
+                        {"name": "dilation", "count": 400, "depth_min_m": 4.0, "depth_max_m": 20.0}),
+}
+
+
+def mission(target_patches: int, sampler: str = "dilation"):
+    table, fallback = SAMPLERS[sampler]
     raw = {
         "seed": 16,
         "target": {"name": "osm", "file": str(HELSINKI), "bbox_latlon_deg": BBOX},
@@ -33,11 +45,36 @@ def mission(target_patches: int):
                    "depth_max_m": 40.0, "max_incidence_deg": 75.0},
         "requirement": {"multiplicity": 1, "ratio": 0.9},
         "patches": {"name": "uniform", "target_patches": target_patches},
-        "sampler": {"name": "offset", "distance_m": 12.0},
+        "sampler": table,
         "solver": {"name": "greedy"},
         "platform": {"name": "multirotor", "clearance_m": 3.0, "min_altitude_m": 3.0, "max_altitude_m": 120.0},
+        "district": {"workers": 2, **({"fallback_sampler": fallback} if fallback else {})},
     }
     return parse_mission(raw, ROOT / "tools" / "_work" / "district.toml")
+
+
+def unseen_reasons(plan, m) -> dict:
+    """Why the district's patches no chosen viewpoint sees stay unseen: a wall strip whose centre
+    is below the platform's minimum altitude (an offset candidate there is not admissible), a
+    patch facing another surface closer than 12 m + the clearance along its normal (a courtyard
+    or a narrow gap: the offset candidate falls inside it), else other (occlusion, incidence)."""
+    from trimesh.ray.ray_triangle import RayMeshIntersector
+
+    p, counts = plan.patches, plan.coverage.per_patch_count
+    unseen = np.flatnonzero(counts < m.requirement.multiplicity)
+    normals, centres = p.normals[unseen], p.centers_m[unseen]
+    platform = m.stages["platform"].options
+    low = (np.abs(normals[:, 2]) < 0.7) & (centres[:, 2] < (plan.scene.ground_z_m or 0.0) + platform["min_altitude_m"])
+    free = np.full(len(unseen), np.inf)
+    if len(unseen):
+        hits, rays, _ = RayMeshIntersector(plan.scene.solids).intersects_location(
+            centres + 0.05 * normals, normals, multiple_hits=False)
+        np.minimum.at(free, rays, np.linalg.norm(hits - centres[rays], axis=1))
+    blocked = ~low & (free < 12.0 + platform["clearance_m"])
+    small = [t["name"] for t in plan.info["district"]["targets"] if not t["met"]]
+    return {"patches": len(p), "unseen": len(unseen), "wall_below_min_altitude": int(low.sum()),
+            "facing_a_surface_within_offset": int(blocked.sum()), "other": int((~low & ~blocked).sum()),
+            "subproblems_not_met": small}
 
 
 def subproblem_phase(m, subs, workers: int) -> dict:
@@ -47,6 +84,7 @@ def subproblem_phase(m, subs, workers: int) -> dict:
     from distributed import Client, LocalCluster
 
     from vcpp_district.engine import run_subproblems
+    from vcpp_district.options import DistrictOptions
     from vcpp_district.subproblem import solve_subproblem
 
     smallest = min(subs, key=lambda s: s.scene.targets[0].area)
@@ -55,7 +93,8 @@ def subproblem_phase(m, subs, workers: int) -> dict:
         for addr in client.scheduler_info()["workers"]:
             client.submit(solve_subproblem, m, smallest, workers=[addr], pure=False).result()
         t0 = time.perf_counter()
-        results, how = run_subproblems(m, subs, cluster.scheduler_address)
+        fallback = DistrictOptions(**m.raw["district"]).fallback_spec()
+        results, how = run_subproblems(m, subs, cluster.scheduler_address, fallback=fallback)
         wall = time.perf_counter() - t0
     chosen = np.concatenate([r.chosen.positions_m for r in results])
     return {"workers": workers, "wall_s": wall, "engine": how["engine"],
@@ -80,12 +119,16 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--target-patches", type=int, default=300)
     ap.add_argument("--repeats", type=int, default=1, help="1- and 2-worker runs of the sub-problem phase, interleaved")
-    ap.add_argument("--json", type=Path)
+    ap.add_argument("--sampler", choices=sorted(SAMPLERS), default="dilation",
+                    help="the sub-problems' sampler (offset+dilation: offset, dilation where offset misses)")
+    ap.add_argument("--json", type=Path, default=ROOT / "tools" / "results" / "district.jsonl",
+                    help="JSON-lines records, appended")
     args = ap.parse_args()
-    m = mission(args.target_patches)
+    m = mission(args.target_patches, args.sampler)
+    load_start = os.getloadavg()
 
     t0 = time.perf_counter()
-    plan = plan_district(m, options=DistrictOptions(workers=2))
+    plan = plan_district(m, options=DistrictOptions(**m.raw["district"]))
     end_to_end_s = time.perf_counter() - t0
     d = plan.info["district"]
     n_buildings = plan.scene.info["import_summary"]["targets"]
@@ -114,6 +157,9 @@ def main() -> None:
                 "a lower bound since the tour is super-linear",
     }
     record = {
+        "utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "commit": _commit(),
+        "load_avg_start": load_start, "load_avg_end": os.getloadavg(), "cpus": os.cpu_count(),
+        "sampler": args.sampler, "sampler_table": m.raw["sampler"], "district_table": m.raw["district"],
         "bbox_latlon_deg": BBOX, "buildings": n_buildings, "subproblems": d["subproblems"],
         "target_patches_per_subproblem": args.target_patches, "patches": len(plan.patches),
         "end_to_end_s": end_to_end_s, "timings_s": dict(plan.timings_s),
@@ -122,6 +168,7 @@ def main() -> None:
         "coverage_met": bool(plan.coverage.met), "covered_ratio": plan.coverage.covered_ratio,
         "pooled_covered_ratio": float((np.asarray(plan.visibility.sum(axis=0)).ravel() >= 1).mean()),
         "subproblems_met": sum(t["met"] for t in d["targets"]), "targets": d["targets"],
+        "unseen": unseen_reasons(plan, m),
         "route_total_s": plan.route.total_s,
         "phase_1_worker_s": [p["wall_s"] for p in phases[1]], "phase_2_workers_s": [p["wall_s"] for p in phases[2]],
         "parallel_efficiency": t1 / (2 * t2), "same_results_1_and_2_workers": same,
@@ -130,8 +177,14 @@ def main() -> None:
     }
     print(json.dumps({k: v for k, v in record.items() if k not in ("phase_1_worker_s", "phase_2_workers_s", "targets")},
                      indent=1, default=float))
-    if args.json:
-        args.json.write_text(json.dumps(record, indent=1, default=float) + "\n")
+    with args.json.open("a") as log:
+        log.write(json.dumps(record, default=float) + "\n")
+    print(f"appended to {args.json}")
+
+
+def _commit() -> str:
+    run = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True, text=True)
+    return run.stdout.strip()
 
 
 if __name__ == "__main__":

@@ -9,12 +9,11 @@ from pathlib import Path
 from typing import ClassVar
 
 from vcpp.errors import InputFileError
-from vcpp.options import parse_options
 from vcpp.progress import Progress
 from vcpp.stages.base import StageBase
 
 from vcpp_district.engine import stderr_report
-from vcpp_district.options import DistrictOptions
+from vcpp_district.options import DistrictOptions, district_options
 
 
 class DistrictCommand(StageBase):
@@ -43,7 +42,7 @@ class DistrictCommand(StageBase):
         not None); ``progress`` shows a bar of buildings done / total, ``report`` gets each."""
         from vcpp_district.planner import plan_district
 
-        options = parse_options(DistrictOptions, mission.raw.get("district"), "district")
+        options = district_options(mission)
         try:
             options = dataclasses.replace(options, **{k: v for k, v in overrides.items() if v is not None})
         except ValueError as exc:

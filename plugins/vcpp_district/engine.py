@@ -8,7 +8,7 @@ from contextlib import contextmanager
 from typing import Callable, Iterator
 
 from vcpp.errors import InputFileError
-from vcpp.model.mission import Mission
+from vcpp.model.mission import Mission, StageSpec
 from vcpp.progress import Progress
 
 from vcpp_district.decompose import SubProblem
@@ -19,7 +19,7 @@ Report = Callable[[int, int, str], None]  # (done, total, name of the building j
 
 def run_subproblems(mission: Mission, subs: list[SubProblem], scheduler: str | None = None,
                     workers: int = 2, progress: Progress | None = None,
-                    report: Report | None = None) -> tuple[list[SubResult], dict]:
+                    report: Report | None = None, fallback: StageSpec | None = None) -> tuple[list[SubResult], dict]:
     """Results in sub-problem order, and how they were run. ``scheduler``: "serial" (in this
     process), None (the Dask config's scheduler-address if set, else an embedded LocalCluster of
     ``workers`` single-threaded processes) or a scheduler address such as tcp://host:8786."""
@@ -28,13 +28,13 @@ def run_subproblems(mission: Mission, subs: list[SubProblem], scheduler: str | N
         with progress.bar(len(subs), "buildings") as bar:
             results = []
             for sub in subs:
-                results.append(solve_subproblem(mission, sub))
+                results.append(solve_subproblem(mission, sub, fallback))
                 _done(bar, report, len(results), len(subs), sub.name)
         return results, {"engine": "serial", "workers": 1}
     with _client(scheduler, workers) as (client, how):
         from distributed import as_completed
 
-        futures = [client.submit(solve_subproblem, mission, sub, key=f"vcpp-district-{sub.index}-{id(subs)}",
+        futures = [client.submit(solve_subproblem, mission, sub, fallback, key=f"vcpp-district-{sub.index}-{id(subs)}",
                                  pure=False) for sub in subs]
         done = 0
         with progress.bar(len(subs), "buildings") as bar:

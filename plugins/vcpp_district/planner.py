@@ -8,7 +8,7 @@ from vcpp import __version__
 from vcpp.errors import MissionError
 from vcpp.model.mission import Mission
 from vcpp.model.plan import Plan
-from vcpp.pipeline import Timer, build_scene, build_stages, context
+from vcpp.pipeline import Timer, build_scene, build_stages, context, make_stage
 from vcpp.plugins import Plugins, load_plugins
 from vcpp.progress import Progress
 
@@ -33,11 +33,14 @@ def plan_district(mission: Mission, plugins: Plugins | None = None, options: Dis
         raise MissionError("district.reach_m", f"{options.reach_m:g} m is less than the camera's depth_max_m + the "
                            f"platform's clearance_m ({least_m:g} m): sub-problems would miss occluders")
     reach_m = options.reach_m or least_m
+    if options.fallback_spec() is not None:  # a bad table fails here, not in every worker
+        make_stage(plugins.samplers, options.fallback_spec())
     with timer("decompose"):
         subs = decompose(scene, reach_m)
     t0 = time.perf_counter()
     with timer("subproblems"):
-        results, how = run_subproblems(mission, subs, options.scheduler, options.workers, progress, report)
+        results, how = run_subproblems(mission, subs, options.scheduler, options.workers, progress, report,
+                                     options.fallback_spec())
     sub_wall_s = time.perf_counter() - t0
     patches, pooled, visibility, selection, route, coverage = merge_and_route(
         mission, stages, scene, results, ctx, timer)
@@ -51,7 +54,7 @@ def plan_district(mission: Mission, plugins: Plugins | None = None, options: Dis
         "pooled_viewpoints": len(pooled), "merged_viewpoints": int(len(selection.chosen)),
         "all_subproblems_met": all(r.met for r in results),
         "targets": [{"name": r.name, "patches": len(r.patches), "candidates": r.candidates,
-                     "chosen": len(r.chosen), "met": r.met, "cpu_s": round(r.cpu_s, 3)} for r in results],
+                     "chosen": len(r.chosen), "met": r.met, "sampler": r.sampler, "cpu_s": round(r.cpu_s, 3)} for r in results],
     }
     return Plan(mission=mission, scene=scene, patches=patches, camera=mission.camera,
                 requirement=mission.requirement, candidates=pooled, visibility=visibility,

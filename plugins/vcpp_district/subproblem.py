@@ -8,10 +8,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vcpp.model.mission import Mission
+from vcpp.model.mission import Mission, StageSpec
 from vcpp.model.patches import Patches
 from vcpp.model.viewpoints import Viewpoints
-from vcpp.pipeline import Timer, build_stages, view_plan
+from vcpp.pipeline import Timer, build_stages, make_stage, view_plan
 from vcpp.plugins import load_plugins
 from vcpp.stages import StageContext
 
@@ -31,6 +31,7 @@ class SubResult:
     met: bool
     timings_s: dict[str, float]
     cpu_s: float
+    sampler: str = ""  # whose candidates the kept cover chose (the mission's, or the fallback)
 
 
 def sub_seed(seed: int, index: int) -> list[int]:
@@ -38,16 +39,30 @@ def sub_seed(seed: int, index: int) -> list[int]:
     return [int(seed), int(index)]
 
 
-def solve_subproblem(mission: Mission, sub: SubProblem) -> SubResult:
+def solve_subproblem(mission: Mission, sub: SubProblem, fallback: StageSpec | None = None) -> SubResult:
+    """The mission's view planning on ``sub``; when its cover misses the requirement and a
+    ``fallback`` sampler is given ([district] fallback_sampler), the sub-problem is planned again
+    with it (its own random stream) and the cover seeing more patches is kept."""
     cpu0 = time.process_time()
     plugins = load_plugins()
     stages = build_stages(mission, plugins)
-    ctx = StageContext(mission_dir=mission.directory, rng=np.random.default_rng(sub_seed(mission.seed, sub.index)))
     timer = Timer()
+    best = _attempt(mission, stages, sub, timer, 0)
+    if not best["met"] and fallback is not None:
+        other = _attempt(mission, {**stages, "sampler": make_stage(plugins.samplers, fallback)}, sub, timer, 1)
+        if other["seen"] > best["seen"]:
+            best = other
+    return SubResult(index=sub.index, name=sub.name, patches=best["patches"], chosen=best["chosen"],
+                     candidates=best["candidates"], met=best["met"], timings_s=dict(timer.seconds),
+                     cpu_s=time.process_time() - cpu0, sampler=best["sampler"])
+
+
+def _attempt(mission: Mission, stages: dict, sub: SubProblem, timer: Timer, attempt: int) -> dict:
+    rng = np.random.default_rng(sub_seed(mission.seed, sub.index) + ([attempt] if attempt else []))
+    ctx = StageContext(mission_dir=mission.directory, rng=rng)
     patches, candidates, visibility, selection, _ = view_plan(mission, stages, sub.scene, ctx, timer)
     chosen = np.asarray(selection.chosen, int)
     counts = np.asarray(visibility[chosen].sum(axis=0)).ravel()
-    met = int((counts >= mission.requirement.multiplicity).sum()) >= mission.requirement.patches_needed(len(patches))
-    return SubResult(index=sub.index, name=sub.name, patches=patches, chosen=candidates.subset(chosen),
-                     candidates=len(candidates), met=bool(met), timings_s=dict(timer.seconds),
-                     cpu_s=time.process_time() - cpu0)
+    seen = int((counts >= mission.requirement.multiplicity).sum())
+    return {"patches": patches, "chosen": candidates.subset(chosen), "candidates": len(candidates), "seen": seen,
+            "met": seen >= mission.requirement.patches_needed(len(patches)), "sampler": stages["sampler"].name}

@@ -169,6 +169,8 @@ def test_vcpp_plan_of_the_district_mission_runs_it_on_dask_and_gets_the_serial_p
     ("workers = 0", "district.workers: must be >= 1, got 0"),
     ("reach_m = 5.0", "district.reach_m: 5 m is less than the camera's depth_max_m + the platform's clearance_m (33 m)"),
     ("schedular = 'serial'", "unknown key 'schedular'"),
+    ("fallback_sampler = { name = 'dilatoin' }", "no sampler named 'dilatoin'"),
+    ("fallback_sampler = { count = 3 }", 'fallback_sampler: needs name = "SAMPLER"'),
 ])
 def test_a_bad_district_table_is_one_line_and_exit_2(tmp_path, capsys, table, message):
     text = MISSION.read_text().replace("workers = 2 ", table + " ").replace(
@@ -179,3 +181,29 @@ def test_a_bad_district_table_is_one_line_and_exit_2(tmp_path, capsys, table, me
     err = capsys.readouterr().err
     assert message in err and len(err.strip().splitlines()) == 1, err
     assert not (tmp_path / "out").exists()
+
+
+def _kiosk_mission(tmp_path, fallback: str = ""):
+    """A 3 m pavilion of the Esplanadi (way 165642842): its walls lie below the 3 m minimum
+    altitude, where the offset sampler puts its candidates, so only its roof is seen."""
+    text = MISSION.read_text().replace("bbox_latlon_deg = [60.1695, 24.9505, 60.1705, 24.9525]",
+                                       'targets = ["way/165642842"]').replace(
+        "../../shared", str(ROOT.parent / "shared")).replace("target_patches = 200", "target_patches = 120")
+    text = text.replace("workers = 2 ", 'scheduler = "serial"\n' + fallback + "\n")
+    path = tmp_path / "kiosk.toml"
+    path.write_text(text)
+    return load_mission(path)
+
+
+def test_a_fallback_sampler_covers_what_the_missions_sampler_cannot(tmp_path):
+    from vcpp.pipeline import run
+
+    plain = run(_kiosk_mission(tmp_path))
+    assert not plain.coverage.met and plain.info["district"]["targets"][0]["sampler"] == "offset"
+    mission = _kiosk_mission(tmp_path, 'fallback_sampler = { name = "dilation", count = 300, depth_min_m = 4.0 }')
+    plan = run(mission)
+    t = plan.info["district"]["targets"][0]
+    assert t["sampler"] == "dilation" and t["met"] and plan.coverage.met
+    assert plan.coverage.covered_ratio > plain.coverage.covered_ratio + 0.3
+    again = plan_district(mission, options=DistrictOptions(scheduler="serial", fallback_sampler=mission.raw["district"]["fallback_sampler"]))
+    assert _fingerprint(again) == _fingerprint(plan)  # the fallback's random stream is fixed by the seed too

@@ -27,7 +27,7 @@ class SceneCollider:
         self.mesh = mesh
         self.parts = tuple(parts) if parts is not None else (mesh,)
         self._closed = [p for p in self.parts if len(p.faces) and p.is_watertight]
-        self._closed_bounds = [np.asarray(p.bounds, float) for p in self._closed]
+        self._closed_bounds = np.array([p.bounds for p in self._closed], float).reshape(-1, 2, 3)
         self.radius_m = float(radius_m)
         self._empty = len(mesh.faces) == 0
         if not self._empty:
@@ -69,13 +69,19 @@ class SceneCollider:
         return np.array([self.point_clear(p) for p in points], bool)
 
     def inside(self, points: np.ndarray) -> np.ndarray:
-        """(k,) bool: inside a closed (watertight) part; open parts have no inside."""
+        """(k,) bool: inside a closed (watertight) part; open parts have no inside. The box test
+        runs for all parts at once: a loop over parts cost 1.2 ms a point at 60 parts (a district's
+        detours made it 75 % of the route's time) and grows with the number of buildings."""
         points = np.asarray(points, float).reshape(-1, 3)
+        if len(points) > 4096:  # bounds the (points x parts) box table
+            return np.concatenate([self.inside(points[i:i + 4096]) for i in range(0, len(points), 4096)])
         out = np.zeros(len(points), bool)
-        for part, (lo, hi) in zip(self._closed, self._closed_bounds):
-            box = np.all((points >= lo) & (points <= hi), axis=1) & ~out
-            if box.any():  # only points within the part's box can be inside it
-                out[box] = np.asarray(part.contains(points[box]), bool)
+        lo, hi = self._closed_bounds[:, 0], self._closed_bounds[:, 1]
+        in_box = np.all((points[:, None, :] >= lo[None]) & (points[:, None, :] <= hi[None]), axis=2)  # (k, parts)
+        for j in np.flatnonzero(in_box.any(axis=0)):  # only points within a part's box can be inside it
+            box = in_box[:, j] & ~out
+            if box.any():
+                out[box] = np.asarray(self._closed[j].contains(points[box]), bool)
         return out
 
 

@@ -36,11 +36,11 @@ SAMPLERS = {  # --sampler: the mission's sampler table, and the [district] fallb
 }
 
 
-def mission(target_patches: int, sampler: str = "dilation"):
+def mission(target_patches: int, sampler: str = "dilation", bbox: list[float] = BBOX):
     table, fallback = SAMPLERS[sampler]
     raw = {
         "seed": 16,
-        "target": {"name": "osm", "file": str(HELSINKI), "bbox_latlon_deg": BBOX},
+        "target": {"name": "osm", "file": str(HELSINKI), "bbox_latlon_deg": list(bbox)},
         "camera": {"width_px": 3000, "height_px": 2000, "focal_35mm_mm": 20.0, "depth_min_m": 2.0,
                    "depth_max_m": 40.0, "max_incidence_deg": 75.0},
         "requirement": {"multiplicity": 1, "ratio": 0.9},
@@ -118,13 +118,16 @@ def main() -> None:
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--target-patches", type=int, default=300)
-    ap.add_argument("--repeats", type=int, default=1, help="1- and 2-worker runs of the sub-problem phase, interleaved")
+    ap.add_argument("--repeats", type=int, default=1,
+                    help="1- and 2-worker runs of the sub-problem phase, interleaved (0: end to end only)")
+    ap.add_argument("--bbox", type=float, nargs=4, default=BBOX, metavar=("S", "W", "N", "E"),
+                    help="the district's bounding box (lat, lon degrees)")
     ap.add_argument("--sampler", choices=sorted(SAMPLERS), default="dilation",
                     help="the sub-problems' sampler (offset+dilation: offset, dilation where offset misses)")
     ap.add_argument("--json", type=Path, default=ROOT / "tools" / "results" / "district.jsonl",
                     help="JSON-lines records, appended")
     args = ap.parse_args()
-    m = mission(args.target_patches, args.sampler)
+    m = mission(args.target_patches, args.sampler, args.bbox)
     load_start = os.getloadavg()
 
     t0 = time.perf_counter()
@@ -140,27 +143,28 @@ def main() -> None:
     for _ in range(args.repeats):
         for w in (1, 2):
             phases[w].append(subproblem_phase(m, subs, w))
-    t1 = statistics.median(p["wall_s"] for p in phases[1])
-    t2 = statistics.median(p["wall_s"] for p in phases[2])
-    same = len({p["chosen_hash"] for p in phases[1] + phases[2]}) == 1
+    t1 = statistics.median(p["wall_s"] for p in phases[1]) if args.repeats else None
+    t2 = statistics.median(p["wall_s"] for p in phases[2]) if args.repeats else None
+    same = len({p["chosen_hash"] for p in phases[1] + phases[2]}) == 1 if args.repeats else None
 
-    cpu = [c for p in phases[1] for c in p["cpu_s_per_subproblem"]]
-    per_building_cpu_s = sum(cpu) / args.repeats / n_buildings
+    cpu = [c for p in phases[1] for c in p["cpu_s_per_subproblem"]] or [t["cpu_s"] for t in d["targets"]]
+    per_building_cpu_s = sum(cpu) / max(args.repeats, 1) / n_buildings
     serial_s = sum(v for k, v in plan.timings_s.items() if k != "subproblems")
     per_building_serial_s = serial_s / n_buildings
     projection = {
         "buildings": 1000, "workers": 32,
         "subproblems_s": per_building_cpu_s * 1000 / 32,
         "serial_steps_s_linear": per_building_serial_s * 1000,
+        "serial_steps_s_per_building": per_building_serial_s,
         "note": "sub-problems: measured CPU per building x 1000 / 32 workers (perfect balance); "
-                "serial steps (target, decompose, merge, route): their measured time per building x 1000, "
-                "a lower bound since the tour is super-linear",
+                "serial steps (target, decompose, merge, route): their measured wall time per building x 1000, "
+                "linear (the tour's 2-opt is quadratic in the viewpoints but took < 0.1 s here)",
     }
     record = {
         "utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "commit": _commit(),
         "load_avg_start": load_start, "load_avg_end": os.getloadavg(), "cpus": os.cpu_count(),
         "sampler": args.sampler, "sampler_table": m.raw["sampler"], "district_table": m.raw["district"],
-        "bbox_latlon_deg": BBOX, "buildings": n_buildings, "subproblems": d["subproblems"],
+        "bbox_latlon_deg": list(args.bbox), "buildings": n_buildings, "subproblems": d["subproblems"],
         "target_patches_per_subproblem": args.target_patches, "patches": len(plan.patches),
         "end_to_end_s": end_to_end_s, "timings_s": dict(plan.timings_s),
         "subproblem_stage_s": d["subproblem_stage_s"], "subproblem_cpu_s": d["subproblem_cpu_s"],
@@ -171,7 +175,7 @@ def main() -> None:
         "unseen": unseen_reasons(plan, m),
         "route_total_s": plan.route.total_s,
         "phase_1_worker_s": [p["wall_s"] for p in phases[1]], "phase_2_workers_s": [p["wall_s"] for p in phases[2]],
-        "parallel_efficiency": t1 / (2 * t2), "same_results_1_and_2_workers": same,
+        "parallel_efficiency": t1 / (2 * t2) if args.repeats else None, "same_results_1_and_2_workers": same,
         "balance_bound_2_workers": balance_bound(cpu[:len(subs)], 2),
         "per_building_cpu_s": per_building_cpu_s, "projection": projection,
     }

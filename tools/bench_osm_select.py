@@ -1,17 +1,20 @@
 """Benchmark the selective OSM import: 3 targets out of a 17k-building PBF, each run in a fresh
 process (wall, CPU seconds, peak RSS), against the same stage modelling the whole file first.
+Makes the PBF (tools/make_district_pbf.py) when it is missing; each run appends one record,
+with the load average, to the JSON-lines file:
 
-    python tools/make_district_pbf.py                       # tools/_work/helsinki_x28.osm.pbf
-    python tools/bench_osm_select.py --runs 5 --json tools/results/osm_select.json
+    nice -n 10 python tools/bench_osm_select.py --runs 5
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -48,8 +51,12 @@ def main() -> None:
     ap.add_argument("--file", type=Path, default=BIG)
     ap.add_argument("--runs", type=int, default=5)
     ap.add_argument("--whole-runs", type=int, default=1, help="runs of the whole-file baseline")
-    ap.add_argument("--json", type=Path)
+    ap.add_argument("--json", type=Path, default=ROOT / "tools" / "results" / "osm_select.jsonl",
+                    help="JSON-lines records, appended")
     args = ap.parse_args()
+    if not args.file.exists() and args.file == BIG:
+        subprocess.run([sys.executable, str(ROOT / "tools" / "make_district_pbf.py"), "-o", str(BIG)], check=True)
+    load_start = os.getloadavg()
     runs = {"selective": [], "whole": []}
     for i in range(max(args.runs, args.whole_runs)):  # interleaved: both see the same load
         if i < args.runs:
@@ -58,11 +65,13 @@ def main() -> None:
             runs["whole"].append(one(args.file, "whole"))
     med = {m: {k: statistics.median(r[k] for r in rs) for k in ("wall_s", "cpu_s", "peak_rss_mb")}
            for m, rs in runs.items() if rs}
-    record = {"file": args.file.name, "file_mb": round(args.file.stat().st_size / 1e6, 1), "targets": TARGETS,
+    record = {"utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "load_avg_start": load_start,
+              "load_avg_end": os.getloadavg(), "cpus": os.cpu_count(), "file": args.file.name, "file_mb": round(args.file.stat().st_size / 1e6, 1), "targets": TARGETS,
               "runs": runs, "median": med}
     print(json.dumps(med, indent=1))
-    if args.json:
-        args.json.write_text(json.dumps(record, indent=1) + "\n")
+    with args.json.open("a") as log:
+        log.write(json.dumps(record) + "\n")
+    print(f"appended to {args.json}")
 
 
 if __name__ == "__main__":

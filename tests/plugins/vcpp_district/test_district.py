@@ -170,7 +170,7 @@ def test_vcpp_plan_of_the_district_mission_runs_it_on_dask_and_gets_the_serial_p
     ("reach_m = 5.0", "district.reach_m: 5 m is less than the camera's depth_max_m + the platform's clearance_m (33 m)"),
     ("schedular = 'serial'", "unknown key 'schedular'"),
     ("fallback_sampler = { name = 'dilatoin' }", "no sampler named 'dilatoin'"),
-    ("fallback_sampler = { count = 3 }", 'fallback_sampler: needs name = "SAMPLER"'),
+    ("fallback_sampler = { count = 3 }", 'district.fallback_sampler: must be a table with name = "SAMPLER", got'),
 ])
 def test_a_bad_district_table_is_one_line_and_exit_2(tmp_path, capsys, table, message):
     text = MISSION.read_text().replace("workers = 2 ", table + " ").replace(

@@ -56,7 +56,7 @@ def test_every_option_has_a_meaning(cls):
 def test_meta_every_hook_has_a_conformance_test():
     assert set(KIND_CHECKS) == set(KINDS)
     for kind, check in KIND_CHECKS.items():
-        assert check == "check_command" or hasattr(testing, check), check
+        assert hasattr(testing, check), check
 
 
 @pytest.mark.parametrize("cls", stages("targets"))
@@ -104,9 +104,5 @@ def test_checker(cls, tmp_path, tmp_path_factory):
 
 @pytest.mark.parametrize("cls", stages("commands"))
 def test_command(cls):
-    import argparse
-
     testing.check_options(cls)
-    parser = argparse.ArgumentParser(prog=f"vcpp {cls.name}")
-    cls().add_arguments(parser)
-    assert cls.help and parser.format_help()
+    testing.check_command(cls)

@@ -10,11 +10,14 @@ from vcpp.registry import Registry
 
 
 def make(name):
+    """A minimal class that fits both the sampler and the solver Protocol."""
     @dataclass(frozen=True, kw_only=True)
     class O(Options):
         pass
 
-    return type(name.title(), (), {"name": name, "Options": O})
+    return type(name.title(), (), {"name": name, "Options": O, "sequencing": False,
+                                   "sample": lambda self, problem, ctx: None,
+                                   "solve": lambda self, problem, ctx: None})
 
 
 def test_add_get_names():
@@ -43,6 +46,37 @@ def test_class_without_name_or_options():
         Registry("sampler").add(type("X", (), {}))
     with pytest.raises(PluginError, match="no nested Options"):
         Registry("sampler").add(type("X", (), {"name": "x"}))
+
+
+def test_a_class_that_misses_its_kinds_method_is_refused_naming_the_plugin():
+    stage = type("Lonely", (), {"name": "lonely", "Options": Options})
+    with pytest.raises(PluginError, match=r"^plugin 'p1': sampler 'lonely' \(.*Lonely\) does not fit the "
+                                          r"sampler contract: no sample\(problem, ctx\) method"):
+        Registry("sampler")._as_plugin("p1").add(stage)
+
+
+def test_a_method_of_an_older_shape_is_refused_with_what_vcpp_calls():
+    stage = type("Old", (), {"name": "old", "Options": Options,
+                             "sample": lambda self, scene, patches, camera, ctx: None})
+    with pytest.raises(PluginError, match=r"sample\(scene, patches, camera, ctx\) where vcpp calls "
+                                          r"sample\(problem, ctx\)"):
+        Registry("sampler").add(stage)
+
+
+def test_a_missing_classvar_is_refused():
+    stage = type("NoSeq", (), {"name": "noseq", "Options": Options, "solve": lambda self, problem, ctx: None})
+    with pytest.raises(PluginError, match="no 'sequencing' attribute"):
+        Registry("solver").add(stage)
+
+
+def test_optional_capabilities_may_be_left_out():
+    from vcpp.stages.protocol import capability
+
+    stage = make("plain")
+    Registry("sampler").add(stage)
+    assert capability(stage(), "samplers", "rounds") is None
+    with pytest.raises(KeyError):
+        capability(stage(), "samplers", "sample")  # required, not a capability
 
 
 def test_lazy_entry_imports_on_first_use():

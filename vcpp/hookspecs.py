@@ -19,9 +19,7 @@ import pluggy
 
 hookspec = pluggy.HookspecMarker("vcpp")
 
-KINDS = ("targets", "patchers", "samplers", "visibility_models", "solvers", "platforms",
-         "exporters", "checkers", "commands")
-"""The stage kinds, one ``vcpp_register_KIND`` hook each."""
+from vcpp.kinds import KINDS  # the stage kinds (vcpp.kinds: one vocabulary), one hook each
 
 if TYPE_CHECKING:
     from vcpp.registry import Registry

@@ -19,11 +19,12 @@ from vcpp.options import parse_options
 from vcpp.plugins import Plugins, load_plugins
 from vcpp.progress import Progress
 from vcpp.registry import Registry
-from vcpp.stages import CoverProblem, SamplingProblem, StageContext, realisable
+from vcpp.kinds import BY_TABLE
+from vcpp.stages import CoverProblem, SamplingProblem, StageContext, prepare, realisable, sampling_rounds
+from vcpp.stages.protocol import capability
 
-KIND_REGISTRY = {"target": "targets", "patches": "patchers", "sampler": "samplers",
-                 "visibility": "visibility_models", "solver": "solvers", "platform": "platforms",
-                 "outputs": "exporters", "checks": "checkers"}
+KIND_REGISTRY = {table: kind.key for table, kind in BY_TABLE.items()}
+"""Mission table -> registry key (from vcpp.kinds)."""
 
 
 def make_stage(registry: Registry, spec: StageSpec) -> Any:
@@ -109,10 +110,9 @@ def view_plan(mission: Mission, stages: dict[str, Any], scene, ctx: StageContext
     if len(patches) == 0:
         raise StageError("the target has no patches to cover (all faces excluded?)")
     platform = stages["platform"]
-    prepare = getattr(platform, "prepare", None)
-    if prepare is not None:
+    if capability(platform, "platforms", "prepare") is not None:
         with timer("platform"):
-            prepare(scene, ctx)
+            prepare(platform, scene, ctx)
     problem = SamplingProblem(scene=scene, patches=patches, camera=mission.camera,
                               requirement=mission.requirement,
                               admissible=lambda pts: platform.admissible(scene, pts))
@@ -130,7 +130,7 @@ def sample_and_solve(stages, problem: SamplingProblem, ctx: StageContext, timer:
     the patches that are unseen or seen by few candidates so far, judged on the visibility matrix
     alone, so an expensive solver runs only once."""
     sampler, visibility_model, platform, solver = (stages[k] for k in ("sampler", "visibility", "platform", "solver"))
-    rounds = int(getattr(sampler.options, "rounds", 1))
+    rounds = sampling_rounds(sampler)
     parts: list[Viewpoints] = []
     rows: list = []
     for round_index in range(rounds):

@@ -13,17 +13,12 @@ from typing import Any, Iterable
 import pluggy
 
 from vcpp import hookspecs
-from vcpp.hookspecs import KINDS
+from vcpp.kinds import BY_KEY, KINDS
 from vcpp.registry import Registry
 
 GROUP = "vcpp"
 DISABLE_ENV = "VCPP_DISABLE_PLUGINS"
 TRACE_ENV = "VCPP_TRACE_PLUGINS"
-KIND_LABELS = {
-    "targets": "target", "patchers": "patcher", "samplers": "sampler",
-    "visibility_models": "visibility model", "solvers": "solver", "platforms": "platform",
-    "exporters": "exporter", "checkers": "checker", "commands": "command",
-}
 
 
 @dataclass
@@ -113,7 +108,7 @@ def _fill(pm: pluggy.PluginManager, infos: list[PluginInfo]) -> dict[str, Regist
     by_name = {i.name: i for i in infos}
     registries: dict[str, Registry] = {}
     for kind in KINDS:
-        registry: Registry = Registry(KIND_LABELS[kind])
+        registry: Registry = Registry(BY_KEY[kind].label)
         hook = getattr(pm.hook, f"vcpp_register_{kind}")
         for impl in reversed(hook.get_hookimpls()):
             info = by_name.get(impl.plugin_name)

@@ -58,12 +58,9 @@ class Entry(Generic[T]):
 
 
 def _check_class(cls: object, kind: str, plugin: str) -> None:
-    name = getattr(cls, "name", None)
-    label = getattr(cls, "__qualname__", repr(cls))
-    if not isinstance(name, str) or not name:
-        raise PluginError(f"{plugin}: {kind} class {label} has no 'name'")
-    if not hasattr(cls, "Options"):
-        raise PluginError(f"{plugin}: {kind} '{name}' has no nested Options class")
+    from vcpp.stages.protocol import check_stage_class  # imports the kind's Protocol, on use only
+
+    check_stage_class(cls, kind, plugin)
 
 
 def did_you_mean(word: str, choices: Iterable[str]) -> str:
@@ -81,7 +78,8 @@ class Registry(Generic[T]):
         self._plugin = "<direct>"
 
     def add(self, cls: type[T]) -> type[T]:
-        """Register a stage class; its ``name`` ClassVar is the name missions use."""
+        """Register a stage class; its ``name`` ClassVar is the name missions use. Refused
+        (PluginError) unless it fits its kind's Protocol (vcpp.stages.protocol)."""
         _check_class(cls, self.kind, self._plugin)
         self._put(Entry(cls.name, self._plugin, self.kind, cls=cls, help=getattr(cls, "help", None)))
         return cls

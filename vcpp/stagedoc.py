@@ -7,13 +7,10 @@ from __future__ import annotations
 import inspect
 
 from vcpp.errors import UnknownStageError
-from vcpp.hookspecs import KINDS
+from vcpp.kinds import KINDS, words
 from vcpp.registry import did_you_mean
 
-SINGULAR = {"target": "targets", "patcher": "patchers", "patches": "patchers", "sampler": "samplers",
-            "visibility": "visibility_models", "visibility_model": "visibility_models",
-            "solver": "solvers", "platform": "platforms", "exporter": "exporters",
-            "outputs": "exporters", "checker": "checkers", "checks": "checkers", "command": "commands"}
+SINGULAR = {w: k for w, k in words().items() if w not in KINDS and " " not in w}
 """Kind names as a mission file spells its tables (``[sampler]``, ``[[outputs]]``) or singular."""
 
 

@@ -26,7 +26,9 @@ from vcpp.model.requirement import Requirement
 from vcpp.model.scene import Scene
 from vcpp.model.viewpoints import Viewpoints
 from vcpp.options import option_docs, parse_options
-from vcpp.stages import HOME, CheckReport, CoverProblem, SamplingProblem, Selection, StageContext, realisable
+from vcpp.stages import (HOME, CheckReport, CoverProblem, SamplingProblem, Selection, StageContext, prepare,
+                         realisable)
+from vcpp.stages.protocol import capability, mismatches
 
 
 class ConformanceError(AssertionError):
@@ -35,6 +37,13 @@ class ConformanceError(AssertionError):
 
 def _fail(rule: str, cls: type, message: str) -> None:
     raise ConformanceError(f"{rule} [{getattr(cls, 'name', cls.__name__)}]: {message}")
+
+
+def check_shape(cls: type, kind: str, rule: str) -> None:
+    """Rule ``<rule>``: the class fits its kind's Protocol (what ``Registry.add`` checks)."""
+    problems = mismatches(cls, kind)
+    if problems:
+        _fail(rule, cls, "; ".join(problems))
 
 
 def instantiate(cls: type, options: dict | None = None) -> Any:
@@ -93,18 +102,16 @@ def problem_from_mission(path: Path, registries) -> SmallProblem:
     """A mission's scene, patches, filtered candidates and visibility, with its platform
     prepared (the pipeline's first stages, without solving)."""
     from vcpp.model.mission import load_mission
-    from vcpp.pipeline import build_scene, context as mission_context, make_stage
+    from vcpp.pipeline import KIND_REGISTRY, build_scene, context as mission_context, make_stage
 
     mission = load_mission(path)
     ctx = mission_context(mission)
-    kinds = {"target": "targets", "patches": "patchers", "sampler": "samplers",
-             "visibility": "visibility_models", "platform": "platforms"}
-    stages = {k: make_stage(registries[r], mission.stages[k]) for k, r in kinds.items()}
+    kinds = ("target", "patches", "sampler", "visibility", "platform")
+    stages = {k: make_stage(registries[KIND_REGISTRY[k]], mission.stages[k]) for k in kinds}
     scene = build_scene(mission, stages, ctx)
     patches = stages["patches"].patch(scene, ctx)
     platform = stages["platform"]
-    if hasattr(platform, "prepare"):
-        platform.prepare(scene, ctx)
+    prepare(platform, scene, ctx)
     small = SmallProblem(scene=scene, patches=patches, camera=mission.camera, requirement=mission.requirement,
                          candidates=Viewpoints.empty(), visibility=sp.csr_matrix((0, len(patches))), platform=platform)
     candidates = stages["sampler"].sample(small.sampling(), ctx)
@@ -138,6 +145,7 @@ def small_problem(registries, seed: int = 0) -> SmallProblem:
 # -- per kind --------------------------------------------------------------------------------------
 
 def check_target(cls: type, ctx: StageContext | None = None) -> Scene:
+    check_shape(cls, "targets", "T0")
     scene = instantiate(cls).build(ctx or context())
     if not isinstance(scene, Scene):
         _fail("T1", cls, f"build() returned {type(scene).__name__}, not Scene")
@@ -154,6 +162,7 @@ def check_target(cls: type, ctx: StageContext | None = None) -> Scene:
 
 
 def check_patcher(cls: type, scene: Scene, ctx: StageContext | None = None) -> Patches:
+    check_shape(cls, "patchers", "P0")
     patches = instantiate(cls).patch(scene, ctx or context())
     if not isinstance(patches, Patches) or len(patches) == 0:
         _fail("P1", cls, "patch() must return non-empty Patches")
@@ -188,6 +197,7 @@ def check_viewpoints(cls: type, vps: Viewpoints, rule: str) -> None:
 
 
 def check_sampler(cls: type, small: SmallProblem) -> Viewpoints:
+    check_shape(cls, "samplers", "S0")
     problem = small.sampling()
     first = instantiate(cls).sample(problem, context(3))
     check_viewpoints(cls, first, "S1")
@@ -202,6 +212,7 @@ def check_sampler(cls: type, small: SmallProblem) -> Viewpoints:
 
 
 def check_visibility(cls: type, small: SmallProblem) -> sp.csr_matrix:
+    check_shape(cls, "visibility_models", "V0")
     vps = small.candidates
     vis = instantiate(cls).compute(small.scene, small.patches, small.camera, vps, context())
     if not sp.issparse(vis) or vis.shape != (len(vps), len(small.patches)):
@@ -222,6 +233,7 @@ def check_visibility(cls: type, small: SmallProblem) -> sp.csr_matrix:
 
 
 def check_solver(cls: type, small: SmallProblem, travel=None) -> Selection:
+    check_shape(cls, "solvers", "C0")
     solver = instantiate(cls)
     if getattr(cls, "sequencing", False) and travel is None:
         travel = small.platform.travel_model(small.scene, small.candidates, context())
@@ -254,18 +266,18 @@ def _check_sequence(cls: type, sel: Selection, travel) -> None:
 
 
 def check_platform(cls: type, small: SmallProblem) -> Any:
+    check_shape(cls, "platforms", "R0")
     platform = instantiate(cls)
     ctx = context()
-    if hasattr(platform, "prepare"):
-        platform.prepare(small.scene, ctx)
+    prepare(platform, small.scene, ctx)
     keep = np.asarray(platform.filter(small.scene, small.candidates, ctx))
     if keep.dtype != bool or keep.shape != (len(small.candidates),):
         _fail("R1", cls, "filter() returns one bool per candidate")
     cands = small.candidates.subset(np.flatnonzero(keep))
-    if hasattr(platform, "realise"):
+    if capability(platform, "platforms", "realise") is not None:
         cands = _check_realise(cls, platform, small, cands, ctx)
     if len(cands) < 2:
-        _fail("R0", cls, "the conformance problem leaves fewer than 2 usable candidates: give the "
+        _fail("R7", cls, "the conformance problem leaves fewer than 2 usable candidates: give the "
               "platform its own (conformance_mission or conformance_problem)")
     travel = platform.travel_model(small.scene, cands, ctx)
     a = np.array([HOME, 0, 1, 0])
@@ -302,6 +314,7 @@ def _check_realise(cls: type, platform, small: SmallProblem, kept: Viewpoints, c
 
 
 def check_exporter(cls: type, plan, out_dir: Path) -> list[Path]:
+    check_shape(cls, "exporters", "E0")
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = instantiate(cls).export(plan, out_dir)
@@ -317,6 +330,7 @@ def check_exporter(cls: type, plan, out_dir: Path) -> list[Path]:
 
 
 def check_checker(cls: type, subject: Path, plan_dir: Path | None, out_dir: Path) -> CheckReport:
+    check_shape(cls, "checkers", "K0")
     report = instantiate(cls).check(Path(subject), plan_dir, Path(out_dir), context())
     if not isinstance(report, CheckReport):
         _fail("K1", cls, f"check() returned {type(report).__name__}, not CheckReport")
@@ -326,3 +340,16 @@ def check_checker(cls: type, subject: Path, plan_dir: Path | None, out_dir: Path
         if not Path(f).exists():
             _fail("K3", cls, f"reported file {f} does not exist")
     return report
+
+
+def check_command(cls: type) -> Any:
+    """A command fits its Protocol, has a one-line ``help`` and adds its arguments to a parser."""
+    import argparse
+
+    check_shape(cls, "commands", "M0")
+    parser = argparse.ArgumentParser(prog=f"vcpp {cls.name}")
+    command = cls()
+    command.add_arguments(parser)
+    if not cls.help or not parser.format_help():
+        _fail("M1", cls, "a command needs a one-line help")
+    return command

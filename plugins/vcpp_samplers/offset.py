@@ -28,6 +28,9 @@ class OffsetSampler(StageBase):
         rounds: Annotated[int, Ge(1)] = 1
         """sampling rounds; later rounds aim at patches seen by few candidates so far"""
 
+    def rounds(self) -> int:
+        return self.options.rounds
+
     def sample(self, problem: SamplingProblem, ctx: StageContext) -> Viewpoints:
         cam = problem.camera
         distance = self.options.distance_m or 0.5 * (cam.depth_min_m + cam.depth_max_m)

@@ -53,6 +53,9 @@ class DilationSampler(StageBase):
             raise StageError(f"dilation: depth_min_m {lo:g} must be below depth_max_m {hi:g}")
         return lo, hi
 
+    def rounds(self) -> int:
+        return self.options.rounds
+
     def sample(self, problem: SamplingProblem, ctx: StageContext) -> Viewpoints:
         d_min, d_max = self.shell_m(problem)
         vox = self._voxels.get(problem, d_max * 1.05, self.options)

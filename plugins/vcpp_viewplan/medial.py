@@ -57,6 +57,9 @@ class MedialSampler(StageBase):
         self._voxels = VoxelCache()
         self._medial: tuple[int, np.ndarray] | None = None
 
+    def rounds(self) -> int:
+        return self.options.rounds
+
     def sample(self, problem: SamplingProblem, ctx: StageContext) -> Viewpoints:
         o = self.options
         cam = problem.camera

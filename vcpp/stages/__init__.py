@@ -5,18 +5,18 @@ from vcpp.stages.checker import CheckReport, Checker
 from vcpp.stages.command import Command
 from vcpp.stages.exporter import Exporter
 from vcpp.stages.patcher import Patcher
-from vcpp.stages.platform import Leg, Platform, Route, realisable
-from vcpp.stages.sampler import Sampler, SamplingProblem
+from vcpp.stages.platform import Leg, Platform, Route, prepare, realisable
+from vcpp.stages.sampler import Sampler, SamplingProblem, sampling_rounds
 from vcpp.stages.solver import CoverProblem, Selection, Solver
 from vcpp.stages.target import Target
 from vcpp.stages.travel import HOME, TravelModel, cluster_nodes, tour_time_s
 from vcpp.stages.visibility import VisibilityModel
 
-from vcpp.hookspecs import KINDS
+from vcpp.kinds import KINDS
 
 __all__ = [
     "KINDS", "HOME", "CheckReport", "Checker", "Command", "CoverProblem", "Exporter", "Leg",
     "Patcher", "Platform", "Route", "Sampler", "SamplingProblem", "Selection", "Solver",
     "StageBase", "StageContext", "Target", "TravelModel", "VisibilityModel", "cluster_nodes",
-    "realisable", "tour_time_s",
+    "prepare", "realisable", "sampling_rounds", "tour_time_s",
 ]

@@ -11,6 +11,7 @@ from vcpp.model.scene import Scene
 from vcpp.model.viewpoints import Viewpoints
 from vcpp.options import Options
 from vcpp.stages.base import StageContext
+from vcpp.stages.protocol import capability, optional
 from vcpp.stages.solver import Selection
 from vcpp.stages.travel import TravelModel
 
@@ -55,6 +56,7 @@ class Platform(Protocol):
     name: ClassVar[str]
     Options: ClassVar[type[Options]]
 
+    @optional
     def prepare(self, scene: Scene, ctx: StageContext) -> None:
         """Optional: called once with the scene before sampling (load models, resolve the
         mission's relative paths), so ``admissible`` can work without a context."""
@@ -69,6 +71,7 @@ class Platform(Protocol):
         """(n,) bool: candidates the platform can realise (reachability, IK, collision)."""
         ...
 
+    @optional
     def realise(self, scene: Scene, candidates: Viewpoints, ctx: StageContext) -> Viewpoints:
         """Optional, for a platform that adjusts the poses it can reach (an arm rolling a view
         about its optical axis to find a collision-free IK): the candidates ``filter`` keeps, in
@@ -90,10 +93,17 @@ class Platform(Protocol):
         ...
 
 
+def prepare(platform: Platform, scene: Scene, ctx: StageContext) -> None:
+    """Call the platform's optional ``prepare``, when it has one."""
+    method = capability(platform, "platforms", "prepare")
+    if method is not None:
+        method(scene, ctx)
+
+
 def realisable(platform: Platform, scene: Scene, candidates: Viewpoints, ctx: StageContext) -> Viewpoints:
     """The candidates ``platform`` can realise, as the poses it will use: its ``realise`` when it
     has one, else the ``filter`` subset unchanged."""
-    realise = getattr(platform, "realise", None)
+    realise = capability(platform, "platforms", "realise")
     if realise is not None:
         return realise(scene, candidates, ctx)
     return candidates.subset(np.flatnonzero(platform.filter(scene, candidates, ctx)))

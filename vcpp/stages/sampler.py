@@ -14,6 +14,7 @@ from vcpp.model.scene import Scene
 from vcpp.model.viewpoints import Viewpoints
 from vcpp.options import Options
 from vcpp.stages.base import StageContext
+from vcpp.stages.protocol import capability, optional
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -38,8 +39,8 @@ class SamplingProblem:
 
 
 class Sampler(Protocol):
-    """``Options`` may define ``rounds: int`` (default 1): the pipeline then re-samples with
-    ``focus`` on the weakly seen patches and adds the new candidates before solving."""
+    """Proposes candidates; with the optional ``rounds`` the pipeline re-samples with ``focus``
+    on the weakly seen patches and adds the new candidates before solving."""
 
     name: ClassVar[str]
     Options: ClassVar[type[Options]]
@@ -47,3 +48,14 @@ class Sampler(Protocol):
     def sample(self, problem: SamplingProblem, ctx: StageContext) -> Viewpoints:
         """Candidate viewpoints (admissible positions only)."""
         ...
+
+    @optional
+    def rounds(self) -> int:
+        """Optional: how many sampling rounds (default 1), e.g. from a ``rounds`` option."""
+        ...
+
+
+def sampling_rounds(sampler: Sampler) -> int:
+    """The sampler's ``rounds()``, or 1 when it does not refine."""
+    method = capability(sampler, "samplers", "rounds")
+    return 1 if method is None else int(method())

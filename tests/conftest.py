@@ -34,13 +34,14 @@ def data_dir() -> Path:
 def recheck_coverage(plugins, tmp_path):
     """``recheck_coverage(plan)``: writes plan.json and the scene files, runs the independent
     `coverage` checker on them and asserts it agrees with the claimed coverage."""
+    from vcpp.stages import export_plan, run_check
     from vcpp.testing import context, instantiate
 
     def check(plan):
         folder = tmp_path / "coverage-recheck"
         folder.mkdir(exist_ok=True)
-        instantiate(plugins.exporters.get("plan-json")).export(plan, folder)
-        report = instantiate(plugins.checkers.get("coverage")).check(folder, None, folder, context())
+        export_plan(instantiate(plugins.exporters.get("plan-json")), plan, folder)
+        report = run_check(instantiate(plugins.checkers.get("coverage")), folder, None, folder, context())
         assert report.passed, "\n".join(report.lines)
         return report
 

@@ -27,8 +27,8 @@ class Refuser:
     def __init__(self, options):
         self.options = options
 
-    def export(self, plan, out_dir):
-        (out_dir / "half-written.txt").write_text("x")
+    def export(self, problem, ctx):
+        (problem.out_dir / "half-written.txt").write_text("x")
         raise UnsafePlanError("leg 3 comes within 0.4 m of a wall (clearance 2 m)")
 
 

@@ -12,7 +12,7 @@ from vcpp.model.mission import load_mission
 from vcpp.model.viewpoints import Viewpoints, rotations_looking
 from vcpp.pipeline import run
 from vcpp.plugins import load_plugins
-from vcpp.stages import realisable
+from vcpp.stages import realisable, visibility_matrix
 
 MISSIONS = Path(__file__).resolve().parents[1] / "missions"
 QUARTER = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])  # 90 deg about the optical axis
@@ -50,7 +50,7 @@ def test_pipeline_plans_on_the_realised_poses(rolling, tmp_path):
     assert np.allclose(rolled.candidates.positions_m, plain.candidates.positions_m)
     assert np.allclose(rolled.candidates.rotations, plain.candidates.rotations @ QUARTER)
     pinhole = plugins.visibility_models.get("pinhole")()
-    direct = pinhole.compute(rolled.scene, rolled.patches, rolled.camera, rolled.candidates, testing.context())
+    direct = visibility_matrix(pinhole, rolled.scene, rolled.patches, rolled.camera, rolled.candidates, testing.context())
     assert np.array_equal(rolled.visibility.toarray(), direct.toarray())
     assert not np.array_equal(rolled.visibility.toarray(), plain.visibility.toarray())  # 3:2 image, turned
     assert rolled.coverage.met

@@ -7,6 +7,7 @@ import pytest
 
 import vcpp
 from vcpp import hookspecs
+from vcpp.options import Options
 from vcpp.plugins import load_plugins
 from vcpp.stages import KINDS
 
@@ -73,3 +74,54 @@ def test_in_process_plugin_adds_a_stage(plugins):
     mod.vcpp_register_samplers = vcpp_register_samplers
     p = load_plugins(extra=[("extra", mod)])
     assert p.samplers.entry("offset-copy").plugin == "extra"
+
+
+class OldShapeVisibility:
+    """A visibility model written for the contract before #12: five loose arguments."""
+
+    name = "old-shape"
+    Options = Options
+
+    def __init__(self, options=None):
+        self.options = options
+
+    def compute(self, scene, patches, camera, viewpoints, ctx):
+        raise AssertionError("never called: refused when registered")
+
+
+OLD_SHAPE_LINE = (r"plugin 'oldie': visibility model 'old-shape' \(.*OldShapeVisibility\) does not fit the "
+                  r"visibility model contract: compute\(scene, patches, camera, viewpoints, ctx\) where vcpp "
+                  r"calls compute\(problem, ctx\) \(see vcpp's docs/architecture.md\)")
+
+
+def test_old_shape_stage_registered_eagerly_is_refused_and_a_mission_says_why():
+    from vcpp.errors import MissionError
+    from vcpp.model.mission import StageSpec
+    from vcpp.pipeline import make_stage
+
+    mod = types.ModuleType("oldie_plugin")
+    mod.vcpp_register_visibility_models = vcpp.hookimpl(lambda register: register.add(OldShapeVisibility))
+    p = load_plugins(extra=[("oldie", mod)])
+    info = {i.name: i for i in p.plugins}["oldie"]
+    assert info.error and "compute(scene, patches, camera, viewpoints, ctx) where vcpp calls" in info.error
+    assert "pinhole" in p.visibility_models  # the others still work
+    spec = StageSpec(kind="visibility", name="old-shape", where="visibility")
+    with pytest.raises(MissionError, match="visibility.name: " + OLD_SHAPE_LINE):
+        make_stage(p.visibility_models, spec)
+
+
+def test_old_shape_stage_registered_lazily_is_refused_when_a_mission_uses_it(monkeypatch):
+    from vcpp.errors import MissionError
+    from vcpp.model.mission import StageSpec
+    from vcpp.pipeline import make_stage
+
+    module = types.ModuleType("oldie_stages")
+    module.OldShapeVisibility = OldShapeVisibility
+    monkeypatch.setitem(sys.modules, "oldie_stages", module)
+    mod = types.ModuleType("oldie_plugin")
+    mod.vcpp_register_visibility_models = vcpp.hookimpl(
+        lambda register: register.lazy("old-shape", "oldie_stages:OldShapeVisibility"))
+    p = load_plugins(extra=[("oldie", mod)])
+    spec = StageSpec(kind="visibility", name="old-shape", where="visibility")
+    with pytest.raises(MissionError, match="visibility.name: .*" + OLD_SHAPE_LINE):
+        make_stage(p.visibility_models, spec)

@@ -27,7 +27,7 @@ from vcpp.model.plan import Coverage
 from vcpp.model.requirement import Requirement
 from vcpp.options import parse_options
 from vcpp.plugins import load_plugins
-from vcpp.stages import CoverProblem, SamplingProblem, StageContext, tour_time_s
+from vcpp.stages import CoverProblem, SamplingProblem, StageContext, tour_time_s, visibility_matrix
 
 ROOT = Path(__file__).resolve().parents[1]
 MESHES = ROOT.parent / "shared" / "data" / "meshes"
@@ -137,7 +137,7 @@ def run_size(plugins, prep: dict, size: int, solvers: list[str], trials: int, ga
         raise SystemExit(f"only {len(prep['valid'])} valid candidates, {size} asked")
     cands = prep["pool"].subset(np.sort(prep["valid"][:size]))
     t0 = time.perf_counter()
-    vis = stage(plugins, "visibility_models", "pinhole", {}).compute(scene, prep["patches"], CAMERA, cands, ctx)
+    vis = visibility_matrix(stage(plugins, "visibility_models", "pinhole", {}), scene, prep["patches"], CAMERA, cands, ctx)
     vis_s = time.perf_counter() - t0
     requirement = Requirement(multiplicity=1, ratio=reachable_ratio(vis, requirement.ratio))
     t0 = time.perf_counter()

@@ -25,6 +25,7 @@ import trimesh
 from vcpp.model.patches import Patches
 from vcpp.model.scene import Scene
 from vcpp.model.viewpoints import rotations_looking
+from vcpp.stages import run_check
 from vcpp.planfile import SCENE_FILES, write_scene_files
 from vcpp.plugins import load_plugins
 from vcpp.stages import StageContext
@@ -72,7 +73,7 @@ def run_once(args) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         plan = box_plan(Path(tmp) / "plan", args.views, args.width, args.height)
         cpu0, wall0 = os.times(), time.perf_counter()
-        report = checker_cls(options).check(plan, None, Path(tmp) / "out",
+        report = run_check(checker_cls(options), plan, None, Path(tmp) / "out",
                                             StageContext(mission_dir=Path(tmp), rng=np.random.default_rng(1)))
         wall, cpu1 = time.perf_counter() - wall0, os.times()
     return record(report, wall, (cpu1.user - cpu0.user) + (cpu1.system - cpu0.system))

@@ -33,7 +33,7 @@ def uav_problem(path: Path, seed: int, plugins, overrides: dict | None = None):
     """(mission, stages, scene, candidates, visibility, ctx) for the mission with ``seed``."""
     from vcpp import pipeline
     from vcpp.model.mission import load_mission
-    from vcpp.stages import SamplingProblem
+    from vcpp.stages import SamplingProblem, visibility_matrix
 
     mission = dataclasses.replace(load_mission(path), seed=seed)
     stages = pipeline.build_stages(mission, plugins)
@@ -48,7 +48,7 @@ def uav_problem(path: Path, seed: int, plugins, overrides: dict | None = None):
                                admissible=lambda p: platform.admissible(scene, p))
     cands = stages["sampler"].sample(sampling, ctx)
     cands = cands.subset(np.flatnonzero(platform.filter(scene, cands, ctx)))
-    vis = stages["visibility"].compute(scene, patches, mission.camera, cands, ctx)
+    vis = visibility_matrix(stages["visibility"], scene, patches, mission.camera, cands, ctx)
     return mission, stages, scene, cands, vis, ctx
 
 

@@ -33,7 +33,7 @@ from vcpp.model.plan import Coverage
 from vcpp.model.requirement import Requirement
 from vcpp.model.viewpoints import Viewpoints
 from vcpp.plugins import load_plugins
-from vcpp.stages import CoverProblem, SamplingProblem
+from vcpp.stages import CoverProblem, SamplingProblem, visibility_matrix
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = Path(os.environ.get("VCPP_DATA", ROOT.parent / "shared" / "data"))  # a worktree sets it
@@ -127,7 +127,7 @@ def sample_instance(scene, patches, camera, req, sampler, platform_opts, seed):
         new = sampler.sample(problem, ctx)
         t_sample += time.perf_counter() - t
         t = time.perf_counter()
-        rows.append(vism.compute(scene, patches, camera, new, ctx))
+        rows.append(visibility_matrix(vism, scene, patches, camera, new, ctx))
         t_vis += time.perf_counter() - t
         parts.append(new)
         cands, vis = Viewpoints.concat(parts), sp.vstack(rows, format="csr").astype(bool)

@@ -35,7 +35,7 @@ from vcpp.model.camera import Camera
 from vcpp.model.requirement import Requirement
 from vcpp.model.viewpoints import Viewpoints
 from vcpp.plugins import load_plugins
-from vcpp.stages import SamplingProblem
+from vcpp.stages import SamplingProblem, visibility_matrix
 from vcpp.testing import context, instantiate
 
 
@@ -136,8 +136,8 @@ def row_one(buildings: int, repeats: int) -> dict:
     scene, patches, camera, cands = build_row(plugins, buildings)
     cls = plugins.visibility_models.get("pinhole")
     ctx = context(0)
-    vis = instantiate(cls).compute(scene, patches, camera, cands, ctx)  # compile or cache load
-    stage = medians([timed(lambda: instantiate(cls).compute(scene, patches, camera, cands, ctx))
+    vis = visibility_matrix(instantiate(cls), scene, patches, camera, cands, ctx)  # compile or cache load
+    stage = medians([timed(lambda: visibility_matrix(instantiate(cls), scene, patches, camera, cands, ctx))
                      for _ in range(repeats)])
     from vcpp_pinhole.frustum_jit import PointBlocks
 
@@ -221,7 +221,7 @@ def main() -> None:
     model = instantiate(plugins.visibility_models.get("pinhole"))
     ctx = context(0)
     first = time.perf_counter()
-    vis = model.compute(scene, patches, camera, cands, ctx)  # includes numba's compile or cache load
+    vis = visibility_matrix(model, scene, patches, camera, cands, ctx)  # includes numba's compile or cache load
     first = time.perf_counter() - first
     occ, rays = same_rays(model, scene, patches, camera, cands)
     n_rays = len(rays[0])
@@ -235,8 +235,8 @@ def main() -> None:
         # and the culling blocks), a first call (a fresh instance builds them), bare Embree
         warm, cold, embree = [], [], []
         for _ in range(args.repeats):
-            warm.append(timed(lambda: model.compute(scene, patches, camera, cands, ctx)))
-            cold.append(timed(lambda: instantiate(cls).compute(scene, patches, camera, cands, ctx)))
+            warm.append(timed(lambda: visibility_matrix(model, scene, patches, camera, cands, ctx)))
+            cold.append(timed(lambda: visibility_matrix(instantiate(cls), scene, patches, camera, cands, ctx)))
             embree.append(timed(lambda: occ.blocked(*rays)))
         warm, cold, embree = (medians(x) for x in (warm, cold, embree))
         if threads == 1:

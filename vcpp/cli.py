@@ -123,7 +123,7 @@ def cmd_plan(args, plugins) -> int:
     progress = Progress.auto(args.quiet)
     with progress.activate():
         plan = run(mission, plugins, progress)
-        write_outputs(plan, args.out, plugins)
+        write_outputs(plan, args.out, plugins, context(mission, progress))
         print(plan_summary(plan, args.out))
         reports = run_checks(plan, args.out, plugins, context(mission, progress))
     for report in reports:
@@ -165,7 +165,7 @@ def cmd_check(args, plugins) -> int:
     from vcpp.model.mission import StageSpec
     from vcpp.outputs import write_report
     from vcpp.pipeline import make_stage
-    from vcpp.stages import StageContext
+    from vcpp.stages import StageContext, run_check
 
     options = {}
     for item in args.set:
@@ -189,7 +189,7 @@ def cmd_check(args, plugins) -> int:
                        progress=Progress.auto(args.quiet))
     try:
         with ctx.progress.activate():
-            report = checker.check(args.subject, args.plan, out, ctx)
+            report = run_check(checker, args.subject, args.plan, out, ctx)
     except BaseException:
         for folder in reversed(created):  # a refused input leaves no empty report folder behind
             if folder.is_dir() and not any(folder.iterdir()):

@@ -14,19 +14,19 @@ from vcpp.atomic import atomic_open
 from vcpp.model.plan import Plan
 from vcpp.pipeline import make_stage
 from vcpp.plugins import Plugins
-from vcpp.stages import CheckReport, StageContext
+from vcpp.stages import CheckReport, StageContext, export_plan, run_check
 
 
-def write_outputs(plan: Plan, out_dir: Path, plugins: Plugins) -> list[Path]:
+def write_outputs(plan: Plan, out_dir: Path, plugins: Plugins, ctx: StageContext | None = None) -> list[Path]:
     """Run every exporter into a staging folder; move the files into ``out_dir`` only when all
-    succeeded, so a failure leaves no partial output."""
+    succeeded, so a failure leaves no partial output (ctx None: the plan's mission context)."""
     exporters = [make_stage(plugins.exporters, spec) for spec in plan.mission.outputs]
     out_dir = Path(out_dir)
     out_dir.parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", dir=out_dir.parent))
     try:
         for exporter in exporters:
-            exporter.export(plan, staging)
+            export_plan(exporter, plan, staging, ctx)
         return _move_tree(staging, out_dir)
     finally:
         shutil.rmtree(staging, ignore_errors=True)
@@ -50,7 +50,7 @@ def run_checks(plan: Plan, plan_dir: Path, plugins: Plugins, ctx: StageContext) 
         checker = make_stage(plugins.checkers, spec)
         out = Path(plan_dir) / "checks" / spec.name
         out.mkdir(parents=True, exist_ok=True)
-        report = checker.check(Path(plan_dir), None, out, ctx)
+        report = run_check(checker, Path(plan_dir), None, out, ctx)
         write_report(report, out)
         reports.append(report)
     return reports

@@ -20,7 +20,8 @@ from vcpp.plugins import Plugins, load_plugins
 from vcpp.progress import Progress
 from vcpp.registry import Registry
 from vcpp.kinds import BY_TABLE
-from vcpp.stages import CoverProblem, SamplingProblem, StageContext, prepare, realisable, sampling_rounds
+from vcpp.stages import (CoverProblem, SamplingProblem, StageContext, prepare, realisable, sampling_rounds,
+                         visibility_matrix)
 from vcpp.stages.protocol import capability
 
 KIND_REGISTRY = {table: kind.key for table, kind in BY_TABLE.items()}
@@ -139,7 +140,7 @@ def sample_and_solve(stages, problem: SamplingProblem, ctx: StageContext, timer:
         with timer("filter"):
             new = realisable(platform, problem.scene, new, ctx)  # the poses it will use
         with timer("visibility"):
-            rows.append(visibility_model.compute(problem.scene, problem.patches, problem.camera, new, ctx))
+            rows.append(visibility_matrix(visibility_model, problem.scene, problem.patches, problem.camera, new, ctx))
         parts.append(new)
         seen_by = np.asarray(_vstack(rows, len(problem.patches)).sum(axis=0)).ravel()
         weak = seen_by < REFINE_BELOW * problem.requirement.multiplicity

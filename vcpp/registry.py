@@ -75,12 +75,19 @@ class Registry(Generic[T]):
     def __init__(self, kind: str):
         self.kind = kind
         self._entries: dict[str, Entry[T]] = {}
+        self._refused: dict[str, str] = {}  # name -> why its class was refused
         self._plugin = "<direct>"
 
     def add(self, cls: type[T]) -> type[T]:
         """Register a stage class; its ``name`` ClassVar is the name missions use. Refused
         (PluginError) unless it fits its kind's Protocol (vcpp.stages.protocol)."""
-        _check_class(cls, self.kind, self._plugin)
+        try:
+            _check_class(cls, self.kind, self._plugin)
+        except PluginError as exc:  # looking the name up later says why it is missing
+            name = getattr(cls, "name", None)
+            if isinstance(name, str) and name and name not in self._entries:
+                self._refused[name] = str(exc)
+            raise
         self._put(Entry(cls.name, self._plugin, self.kind, cls=cls, help=getattr(cls, "help", None)))
         return cls
 
@@ -112,6 +119,8 @@ class Registry(Generic[T]):
         try:
             return self._entries[name]
         except KeyError:
+            if name in self._refused:
+                raise PluginError(self._refused[name]) from None
             known = ", ".join(sorted(self._entries)) or "none"
             raise UnknownStageError(f"no {self.kind} named '{name}' is installed"
                                     f"{did_you_mean(name, self._entries)} (installed: {known})") from None

@@ -26,8 +26,8 @@ from vcpp.model.requirement import Requirement
 from vcpp.model.scene import Scene
 from vcpp.model.viewpoints import Viewpoints
 from vcpp.options import option_docs, parse_options
-from vcpp.stages import (HOME, CheckReport, CoverProblem, SamplingProblem, Selection, StageContext, prepare,
-                         realisable)
+from vcpp.stages import (HOME, CheckReport, CoverProblem, SamplingProblem, Selection, StageContext, Visibility,
+                         VisibilityProblem, export_plan, prepare, realisable, run_check, visibility_matrix)
 from vcpp.stages.protocol import capability, mismatches
 
 
@@ -116,7 +116,7 @@ def problem_from_mission(path: Path, registries) -> SmallProblem:
                          candidates=Viewpoints.empty(), visibility=sp.csr_matrix((0, len(patches))), platform=platform)
     candidates = stages["sampler"].sample(small.sampling(), ctx)
     candidates = realisable(platform, scene, candidates, ctx)
-    visibility = stages["visibility"].compute(scene, patches, mission.camera, candidates, ctx)
+    visibility = visibility_matrix(stages["visibility"], scene, patches, mission.camera, candidates, ctx)
     return SmallProblem(scene=scene, patches=patches, camera=mission.camera, requirement=mission.requirement,
                         candidates=candidates, visibility=visibility, platform=platform)
 
@@ -136,8 +136,8 @@ def small_problem(registries, seed: int = 0) -> SmallProblem:
                          platform=platform)
     sampler = instantiate(registries["samplers"].get("offset"), {"distance_m": 8.0})
     candidates = sampler.sample(small.sampling(), ctx)
-    visibility = instantiate(registries["visibility_models"].get("pinhole"), {}).compute(
-        scene, patches, camera, candidates, ctx)
+    visibility = visibility_matrix(instantiate(registries["visibility_models"].get("pinhole"), {}),
+                                   scene, patches, camera, candidates, ctx)
     return SmallProblem(scene=scene, patches=patches, camera=camera, requirement=requirement,
                         candidates=candidates, visibility=visibility, platform=platform)
 
@@ -214,7 +214,11 @@ def check_sampler(cls: type, small: SmallProblem) -> Viewpoints:
 def check_visibility(cls: type, small: SmallProblem) -> sp.csr_matrix:
     check_shape(cls, "visibility_models", "V0")
     vps = small.candidates
-    vis = instantiate(cls).compute(small.scene, small.patches, small.camera, vps, context())
+    problem = VisibilityProblem(scene=small.scene, patches=small.patches, camera=small.camera, viewpoints=vps)
+    result = instantiate(cls).compute(problem, context())
+    if not isinstance(result, Visibility):
+        _fail("V1", cls, f"compute() returned {type(result).__name__}, not Visibility")
+    vis = result.matrix
     if not sp.issparse(vis) or vis.shape != (len(vps), len(small.patches)):
         _fail("V1", cls, f"expected a sparse ({len(vps)}, {len(small.patches)}) matrix")
     if vis.dtype != bool:
@@ -317,7 +321,7 @@ def check_exporter(cls: type, plan, out_dir: Path) -> list[Path]:
     check_shape(cls, "exporters", "E0")
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    paths = instantiate(cls).export(plan, out_dir)
+    paths = export_plan(instantiate(cls), plan, out_dir)
     if not paths:
         _fail("E1", cls, "export() must return the paths it wrote")
     for p in paths:
@@ -331,7 +335,7 @@ def check_exporter(cls: type, plan, out_dir: Path) -> list[Path]:
 
 def check_checker(cls: type, subject: Path, plan_dir: Path | None, out_dir: Path) -> CheckReport:
     check_shape(cls, "checkers", "K0")
-    report = instantiate(cls).check(Path(subject), plan_dir, Path(out_dir), context())
+    report = run_check(instantiate(cls), Path(subject), plan_dir, Path(out_dir), context())
     if not isinstance(report, CheckReport):
         _fail("K1", cls, f"check() returned {type(report).__name__}, not CheckReport")
     if report.checker != cls.name:

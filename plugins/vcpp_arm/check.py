@@ -11,7 +11,7 @@ import numpy as np
 
 from vcpp.errors import InputFileError
 from vcpp.options import Annotated, Ge, Gt, Options
-from vcpp.stages import CheckReport, StageBase, StageContext
+from vcpp.stages import CheckProblem, CheckReport, StageBase, StageContext
 
 from .cellfile import CELL_FILE, read_cell
 from .export import TRAJECTORY_JSON
@@ -44,7 +44,8 @@ class ArmTrajectoryChecker(StageBase):
         pose_tol_deg: Annotated[float, Gt(0)] = 0.01
         """largest angle between the sensor's placed and planned orientation"""
 
-    def check(self, subject: Path, plan_dir: Path | None, out_dir: Path, ctx: StageContext) -> CheckReport:
+    def check(self, problem: CheckProblem, ctx: StageContext) -> CheckReport:
+        subject, plan_dir, out_dir = problem.subject, problem.plan_dir, problem.out_dir
         subject = Path(subject)
         folder = subject.parent if subject.is_file() else subject
         if not (folder / CELL_FILE).is_file() and plan_dir is not None:

@@ -12,7 +12,7 @@ from vcpp.atomic import atomic_open
 from vcpp.errors import UnsafePlanError
 from vcpp.model.plan import Plan
 from vcpp.options import Annotated, Gt, Options
-from vcpp.stages import StageBase
+from vcpp.stages import ExportProblem, StageBase, StageContext
 from vcpp.planfile import viewpoint_id
 
 from .cellfile import write_cell
@@ -42,7 +42,8 @@ class ArmTrajectoryExporter(StageBase):
         ros_rate_hz: Annotated[float, Gt(0)] = 20.0
         """sample rate of the ROS joint_trajectory.yaml (every jerk switch is added as well)"""
 
-    def export(self, plan: Plan, out_dir: Path) -> list[Path]:
+    def export(self, problem: ExportProblem, ctx: StageContext) -> list[Path]:
+        plan, out_dir = problem.plan, problem.out_dir
         if plan.route.extras.get("joint_trajectory") is None:
             raise UnsafePlanError("arm-trajectory: the plan has no joint trajectory (use platform 'arm')")
         return write_trajectory_files(plan.route, out_dir, self.options.rate_hz, self.options.ros_rate_hz,

@@ -10,7 +10,7 @@ import numpy as np
 
 from vcpp.errors import InputFileError
 from vcpp.options import Annotated, Ge, Gt, Options
-from vcpp.stages import CheckReport, StageBase
+from vcpp.stages import CheckProblem, CheckReport, StageBase, StageContext
 
 from vcpp_coverage_check.folder import read_plan_files
 from vcpp_coverage_check.recount import recount, sample_distances
@@ -35,7 +35,8 @@ class CoverageChecker(StageBase):
         surface_tolerance_m: Annotated[float, Gt(0)] | None = None
         """farthest a patch sample point may lie from the written target surface (none: 1 mm or 0.1 % of the target's size, the larger)"""
 
-    def check(self, subject: Path, plan_dir: Path | None, out_dir: Path, ctx) -> CheckReport:
+    def check(self, problem: CheckProblem, ctx: StageContext) -> CheckReport:
+        subject, plan_dir, out_dir = problem.subject, problem.plan_dir, problem.out_dir
         folder = Path(plan_dir) if plan_dir is not None else Path(subject)
         files = read_plan_files(folder)
         doc = files.doc

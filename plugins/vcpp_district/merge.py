@@ -11,7 +11,7 @@ from vcpp.model.plan import Coverage
 from vcpp.model.scene import Scene
 from vcpp.model.viewpoints import Viewpoints
 from vcpp.pipeline import Timer
-from vcpp.stages import CoverProblem, StageContext
+from vcpp.stages import CoverProblem, StageContext, visibility_matrix
 
 from vcpp_district.subproblem import SubResult
 
@@ -32,7 +32,7 @@ def merge_and_route(mission: Mission, stages: dict, scene: Scene, results: list[
     pooled = Viewpoints.concat([r.chosen for r in results])
     platform, solver = stages["platform"], stages["solver"]
     with timer("merge_visibility"):
-        visibility = stages["visibility"].compute(scene, patches, mission.camera, pooled, ctx)
+        visibility = visibility_matrix(stages["visibility"], scene, patches, mission.camera, pooled, ctx)
     travel = None
     with timer("platform"):
         if solver.sequencing:

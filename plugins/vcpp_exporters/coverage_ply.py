@@ -11,7 +11,7 @@ import trimesh
 
 from vcpp.model.plan import Plan
 from vcpp.options import PLAIN_FILE_NAME, Annotated, Options
-from vcpp.stages import StageBase
+from vcpp.stages import ExportProblem, StageBase, StageContext
 
 UNSEEN_RGB = (200, 30, 30)
 SHORT_RGB = (240, 170, 40)
@@ -29,7 +29,8 @@ class CoveragePlyExporter(StageBase):
         filename: Annotated[str, PLAIN_FILE_NAME] = "coverage.ply"
         """name of the PLY file written in the plan folder"""
 
-    def export(self, plan: Plan, out_dir: Path) -> list[Path]:
+    def export(self, problem: ExportProblem, ctx: StageContext) -> list[Path]:
+        plan, out_dir = problem.plan, problem.out_dir
         surface, counts = plan.patches.surface, plan.coverage.per_patch_count
         tri = plan.patches.triangles_m if surface is None else surface.triangles_m
         counts = counts if surface is None else counts[surface.patch]

@@ -14,7 +14,7 @@ from vcpp.model.plan import Plan
 from vcpp.options import Options
 from vcpp.outputs import write_json_atomic
 from vcpp.planfile import PLAN_FILE, SCENE_FILES, viewpoint_id, write_scene_files
-from vcpp.stages import StageBase
+from vcpp.stages import ExportProblem, StageBase, StageContext
 
 
 class PlanJsonExporter(StageBase):
@@ -27,7 +27,8 @@ class PlanJsonExporter(StageBase):
         include_legs: bool = True
         """write every flight/tool-path leg's points and duration into plan.json's route"""
 
-    def export(self, plan: Plan, out_dir: Path) -> list[Path]:
+    def export(self, problem: ExportProblem, ctx: StageContext) -> list[Path]:
+        plan, out_dir = problem.plan, problem.out_dir
         files = write_scene_files(plan.scene, plan.patches, out_dir)
         path = out_dir / PLAN_FILE
         write_json_atomic(path, plan_document(plan, self.options.include_legs))

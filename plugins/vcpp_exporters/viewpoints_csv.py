@@ -12,7 +12,7 @@ import numpy as np
 from vcpp.geo import LocalFrame
 from vcpp.model.plan import Plan
 from vcpp.options import PLAIN_FILE_NAME, Annotated, Options
-from vcpp.stages import StageBase
+from vcpp.stages import ExportProblem, StageBase, StageContext
 from vcpp.planfile import viewpoint_id
 
 HEADER = ["id", "candidate", "east_m", "north_m", "up_m", "dir_e", "dir_n", "dir_u",
@@ -27,7 +27,8 @@ class ViewpointsCsvExporter(StageBase):
         filename: Annotated[str, PLAIN_FILE_NAME] = "viewpoints.csv"
         """name of the CSV file written in the plan folder"""
 
-    def export(self, plan: Plan, out_dir: Path) -> list[Path]:
+    def export(self, problem: ExportProblem, ctx: StageContext) -> list[Path]:
+        plan, out_dir = problem.plan, problem.out_dir
         vps = plan.viewpoints
         d = vps.directions
         yaw = np.degrees(np.arctan2(d[:, 0], d[:, 1])) % 360.0  # compass heading, 0 = north

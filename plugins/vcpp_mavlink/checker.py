@@ -15,7 +15,7 @@ from vcpp.errors import InputFileError
 from vcpp.geo import LocalFrame
 from vcpp.options import Annotated, Ge, Options
 from vcpp.planfile import read_plan_dir
-from vcpp.stages import CheckReport, StageBase
+from vcpp.stages import CheckProblem, CheckReport, StageBase, StageContext
 from vcpp_mavlink import items as it
 from vcpp_mavlink.clearance import path_clearance
 from vcpp_mavlink.qgc_plan import read_plan
@@ -37,7 +37,8 @@ class ClearanceChecker(StageBase):
         clearance_m: Annotated[float, Ge(0)] | None = None
         """least distance from any surface every flown segment must keep (none: the platform's, as recorded in the plan)"""
 
-    def check(self, subject: Path, plan_dir: Path | None, out_dir: Path, ctx) -> CheckReport:
+    def check(self, problem: CheckProblem, ctx: StageContext) -> CheckReport:
+        subject, plan_dir, out_dir = problem.subject, problem.plan_dir, problem.out_dir
         subject = Path(subject)
         folder = Path(plan_dir) if plan_dir is not None else (subject if subject.is_dir() else subject.parent)
         record = read_plan_dir(folder)

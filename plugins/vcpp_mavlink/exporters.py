@@ -6,7 +6,7 @@ from pathlib import Path
 from typing import ClassVar
 
 from vcpp.model.plan import Plan
-from vcpp.stages import StageBase
+from vcpp.stages import ExportProblem, StageBase, StageContext
 from vcpp_mavlink import mapfiles, qgc_plan, summary, wpl
 from vcpp_mavlink.bundle import FlightBundle, FlightOptions, flight_bundle
 from vcpp_mavlink.dialects import with_home
@@ -15,7 +15,8 @@ from vcpp_mavlink.dialects import with_home
 class _FlightExporter(StageBase):
     Options: ClassVar[type[FlightOptions]] = FlightOptions
 
-    def export(self, plan: Plan, out_dir: Path) -> list[Path]:
+    def export(self, problem: ExportProblem, ctx: StageContext) -> list[Path]:
+        plan, out_dir = problem.plan, problem.out_dir
         bundle = flight_bundle(plan, self.options)  # refuses unsafe plans before writing anything
         out_dir = Path(out_dir)
         out_dir.mkdir(parents=True, exist_ok=True)

@@ -14,7 +14,7 @@ from vcpp.model.patches import Patches
 from vcpp.model.scene import Scene
 from vcpp.model.viewpoints import Viewpoints
 from vcpp.options import Annotated, Ge, Options
-from vcpp.stages import StageBase, StageContext
+from vcpp.stages import StageBase, StageContext, Visibility, VisibilityProblem
 
 from vcpp_pinhole.frustum import frustum_pairs
 from vcpp_pinhole.casting import cast_batches, worker_count
@@ -54,7 +54,10 @@ class PinholeVisibility(StageBase):
         self._rays: list[RayBuffer] = []  # one per worker thread, kept between calls (the sampler's rounds)
         self._prepared_for: tuple | None = None
 
-    def compute(self, scene: Scene, patches: Patches, camera: Camera, viewpoints: Viewpoints,
+    def compute(self, problem: VisibilityProblem, ctx: StageContext) -> Visibility:
+        return Visibility(matrix=self._matrix(problem.scene, problem.patches, problem.camera, problem.viewpoints, ctx))
+
+    def _matrix(self, scene: Scene, patches: Patches, camera: Camera, viewpoints: Viewpoints,
                 ctx: StageContext) -> sp.csr_matrix:
         points, owner, blocks, occluders = self._prepared(scene, patches)
         need = 1 if self.options.test == "centre" else 3

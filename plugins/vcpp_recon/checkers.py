@@ -12,7 +12,7 @@ import numpy as np
 
 from vcpp.errors import InputFileError
 from vcpp.options import Annotated, Gt
-from vcpp.stages import CheckReport, StageBase, StageContext
+from vcpp.stages import CheckProblem, CheckReport, StageBase, StageContext
 from vcpp_recon.colmap_model import read_models
 from vcpp_recon.colmap_text import write_model_text
 from vcpp_recon.completeness_map import write_completeness_ply
@@ -38,7 +38,8 @@ class ReconChecker(StageBase):
     conformance_options: ClassVar[dict] = {"max_image_side_px": 240, "max_images": 8,
                                            "max_features": 800, "keep_images": False}
 
-    def check(self, subject: Path, plan_dir: Path | None, out_dir: Path, ctx: StageContext) -> CheckReport:
+    def check(self, problem: CheckProblem, ctx: StageContext) -> CheckReport:
+        subject, plan_dir, out_dir = problem.subject, problem.plan_dir, problem.out_dir
         o: ReconOptions = self.options
         plan = load_plan(plan_dir if plan_dir is not None else subject)
         seed = int(ctx.rng.integers(0, 2**31 - o.repeats))
@@ -91,7 +92,8 @@ class ColmapChecker(StageBase):
                          tmp / "planned_model")
         return tmp / "planned_model"
 
-    def check(self, subject: Path, plan_dir: Path | None, out_dir: Path, ctx: StageContext) -> CheckReport:
+    def check(self, problem: CheckProblem, ctx: StageContext) -> CheckReport:
+        subject, plan_dir, out_dir = problem.subject, problem.plan_dir, problem.out_dir
         if plan_dir is None:
             raise InputFileError("colmap: give the plan the model is judged against (--plan PLAN_DIR)")
         plan = load_plan(plan_dir)

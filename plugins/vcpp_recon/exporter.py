@@ -8,7 +8,7 @@ from typing import ClassVar
 
 from vcpp.model.plan import Plan
 from vcpp.options import Annotated, Check, Options
-from vcpp.stages import StageBase
+from vcpp.stages import ExportProblem, StageBase, StageContext
 from vcpp.planfile import viewpoint_id
 from vcpp_recon.colmap_text import write_model_text
 from vcpp_recon.names import image_name
@@ -31,7 +31,8 @@ class ColmapExporter(StageBase):
         image_ext: Annotated[str, Check(str.isalnum, "letters and digits only")] = "jpg"
         """file extension of the image names the model refers to (<viewpoint id>.<image_ext>)"""
 
-    def export(self, plan: Plan, out_dir: Path) -> list[Path]:
+    def export(self, problem: ExportProblem, ctx: StageContext) -> list[Path]:
+        plan, out_dir = problem.plan, problem.out_dir
         ids = viewpoint_ids(plan)
         names = [image_name(i, self.options.image_ext) for i in ids]
         return write_model_text(plan.camera, plan.viewpoints, names, out_dir / self.options.folder)

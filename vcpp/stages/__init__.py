@@ -1,22 +1,23 @@
 """Stage kinds: one module each with its Protocol and output type."""
 
 from vcpp.stages.base import StageBase, StageContext
-from vcpp.stages.checker import CheckReport, Checker
+from vcpp.stages.checker import CheckProblem, CheckReport, Checker, run_check
 from vcpp.stages.command import Command
-from vcpp.stages.exporter import Exporter
+from vcpp.stages.exporter import ExportProblem, Exporter, export_plan
 from vcpp.stages.patcher import Patcher
 from vcpp.stages.platform import Leg, Platform, Route, prepare, realisable
 from vcpp.stages.sampler import Sampler, SamplingProblem, sampling_rounds
 from vcpp.stages.solver import CoverProblem, Selection, Solver
 from vcpp.stages.target import Target
 from vcpp.stages.travel import HOME, TravelModel, cluster_nodes, tour_time_s
-from vcpp.stages.visibility import VisibilityModel
+from vcpp.stages.visibility import Visibility, VisibilityModel, VisibilityProblem, visibility_matrix
 
 from vcpp.kinds import KINDS
 
 __all__ = [
-    "KINDS", "HOME", "CheckReport", "Checker", "Command", "CoverProblem", "Exporter", "Leg",
-    "Patcher", "Platform", "Route", "Sampler", "SamplingProblem", "Selection", "Solver",
-    "StageBase", "StageContext", "Target", "TravelModel", "VisibilityModel", "cluster_nodes",
-    "prepare", "realisable", "sampling_rounds", "tour_time_s",
+    "KINDS", "HOME", "CheckProblem", "CheckReport", "Checker", "Command", "CoverProblem",
+    "ExportProblem", "Exporter", "Leg", "Patcher", "Platform", "Route", "Sampler",
+    "SamplingProblem", "Selection", "Solver", "StageBase", "StageContext", "Target", "TravelModel",
+    "Visibility", "VisibilityModel", "VisibilityProblem", "cluster_nodes", "export_plan",
+    "prepare", "realisable", "run_check", "sampling_rounds", "tour_time_s", "visibility_matrix",
 ]

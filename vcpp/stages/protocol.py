@@ -19,12 +19,22 @@ from vcpp.kinds import BY_KEY, BY_LABEL
 
 CONTRACT_DOC = "docs/architecture.md"
 _OPTIONAL = "__vcpp_optional__"
+_WAS = "__vcpp_was__"
 
 
 def optional(method: Callable) -> Callable:
     """Mark a Protocol method as an optional capability (a stage may leave it out)."""
     setattr(method, _OPTIONAL, True)
     return method
+
+
+def was(*parameters: str) -> Callable:
+    """Mark a Protocol method with the parameters of its former shape, so a stage written for
+    it is refused by name even where the count of parameters did not change."""
+    def mark(method: Callable) -> Callable:
+        setattr(method, _WAS, parameters)
+        return method
+    return mark
 
 
 def protocol_of(kind: str) -> type:
@@ -62,12 +72,15 @@ def _positional(fn: Callable) -> tuple[int, int, bool] | None:
     return required, len(pos), any(p.kind == p.VAR_POSITIONAL for p in params)
 
 
-def _call_shape(name: str, fn: Callable) -> str:
+def _names(fn: Callable) -> tuple[str, ...]:
     try:
-        params = list(inspect.signature(fn).parameters)[1:]
+        return tuple(inspect.signature(fn).parameters)[1:]
     except (TypeError, ValueError):
-        params = ["..."]
-    return f"{name}({', '.join(params)})"
+        return ("...",)
+
+
+def _call_shape(name: str, fn: Callable) -> str:
+    return f"{name}({', '.join(_names(fn))})"
 
 
 def mismatches(cls: type, kind: str) -> list[str]:
@@ -83,7 +96,7 @@ def mismatches(cls: type, kind: str) -> list[str]:
         want, have = _positional(spec), _positional(impl)
         if want is None or have is None or have[2]:
             continue
-        if have[0] > want[1] or have[1] < want[1]:
+        if have[0] > want[1] or have[1] < want[1] or _names(impl) == getattr(spec, _WAS, None):
             problems.append(f"{_call_shape(name, impl)} where vcpp calls {_call_shape(name, spec)}")
     return problems
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import yaml
 
-from vcpp.stages import StageContext
+from vcpp.stages import StageContext, run_check
 from vcpp_arm.cellfile import read_cell
 from vcpp_arm.check import ArmTrajectoryChecker
 from vcpp_arm.demo import write_demo_plan
@@ -19,7 +19,7 @@ def plan_dir(tmp_path_factory):
 
 def _check(folder, tmp_path):
     ctx = StageContext(mission_dir=tmp_path, rng=np.random.default_rng(0))
-    return ArmTrajectoryChecker().check(folder, None, tmp_path / "report", ctx)
+    return run_check(ArmTrajectoryChecker(), folder, None, tmp_path / "report", ctx)
 
 
 def _copy(plan_dir, tmp_path):

@@ -9,7 +9,7 @@ from vcpp.model.mission import load_mission
 from vcpp.model.viewpoints import Viewpoints
 from vcpp.pipeline import run
 from vcpp.plugins import load_plugins
-from vcpp.stages import StageContext
+from vcpp.stages import StageContext, visibility_matrix
 from vcpp_arm.platform import _key
 from vcpp_arm.robot import rot_z
 
@@ -37,7 +37,7 @@ def _held(small):
 
 def _pinhole(plugins, small, vps):
     model = plugins.visibility_models.get("pinhole")()
-    return model.compute(small.scene, small.patches, small.camera, vps, testing.context()).toarray()
+    return visibility_matrix(model, small.scene, small.patches, small.camera, vps, testing.context()).toarray()
 
 
 def test_rolled_views_get_the_visibility_of_the_rolled_pose(plugins, small):

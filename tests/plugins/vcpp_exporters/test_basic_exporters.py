@@ -9,6 +9,7 @@ import trimesh
 
 from vcpp.model.mission import load_mission
 from vcpp.pipeline import run
+from vcpp.stages import export_plan
 from vcpp.testing import instantiate
 from vcpp_exporters.coverage_ply import CoveragePlyExporter, coverage_colors
 from vcpp_exporters.viewpoints_csv import ViewpointsCsvExporter
@@ -22,7 +23,7 @@ def plan(plugins):
 
 
 def test_viewpoints_csv(plan, tmp_path):
-    (path,) = instantiate(ViewpointsCsvExporter).export(plan, tmp_path)
+    (path,) = export_plan(instantiate(ViewpointsCsvExporter), plan, tmp_path)
     rows = list(csv.DictReader(path.open()))
     assert len(rows) == len(plan.route.order)
     first = rows[0]
@@ -33,7 +34,7 @@ def test_viewpoints_csv(plan, tmp_path):
 
 
 def test_coverage_ply_colours_by_count(plan, tmp_path):
-    (path,) = instantiate(CoveragePlyExporter).export(plan, tmp_path)
+    (path,) = export_plan(instantiate(CoveragePlyExporter), plan, tmp_path)
     mesh = trimesh.load(path, process=False)
     surface = plan.patches.surface  # the pieces of the real surface, coloured by their patch
     assert len(mesh.faces) == len(surface.triangles_m) > len(plan.patches)

@@ -11,6 +11,7 @@ import pytest
 
 from vcpp.cli import main
 from vcpp.plugins import load_plugins
+from vcpp.stages import export_plan
 from vcpp_mavlink.qgc_plan import read_plan
 from vcpp_mavlink.wpl import read_wpl
 
@@ -22,7 +23,7 @@ def files(box_plan, tmp_path_factory):
     for name in ("qgc-plan", "wpl"):
         for fw in ("ardupilot", "px4"):
             cls = reg.get(name)
-            cls(cls.Options(firmware=fw)).export(box_plan, out)
+            export_plan(cls(cls.Options(firmware=fw)), box_plan, out)
     return out
 
 
@@ -141,7 +142,7 @@ def fenced(tmp_path_factory, peers):
     plan = peers.plan_box(out, 'geofence_m = [[-40.0, -40.0], [40.0, -40.0], [40.0, 40.0], [-40.0, 40.0]]\n'
                                'max_altitude_m = 35.0')
     cls = load_plugins().exporters.get("qgc-plan")
-    cls(cls.Options(firmware="ardupilot")).export(plan, out)
+    export_plan(cls(cls.Options(firmware="ardupilot")), plan, out)
     return out / "mission_ardupilot.plan"
 
 
@@ -188,10 +189,10 @@ def test_an_ellipsoid_height_is_not_written_as_amsl_without_a_geoid(tmp_path, pe
     from pyproj.transformer import TransformerGroup
 
     if TransformerGroup("EPSG:4979", "EPSG:4326+5773").best_available:  # a geoid grid is installed
-        cls(cls.Options(firmware="ardupilot")).export(plan, tmp_path)
+        export_plan(cls(cls.Options(firmware="ardupilot")), plan, tmp_path)
         home = json.loads((tmp_path / "mission_ardupilot.plan").read_text())["mission"]["plannedHomePosition"]
         assert abs(home[2] - 488.0) > 1.0
     else:
         with pytest.raises(StageError, match="EGM96 geoid grid"):
-            cls(cls.Options(firmware="ardupilot")).export(plan, tmp_path)
+            export_plan(cls(cls.Options(firmware="ardupilot")), plan, tmp_path)
         assert not list(tmp_path.glob("*.plan"))

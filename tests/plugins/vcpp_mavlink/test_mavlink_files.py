@@ -10,6 +10,7 @@ from pymavlink import mavwp
 
 from vcpp import testing
 from vcpp.plugins import load_plugins
+from vcpp.stages import export_plan
 from vcpp_mavlink import items as it
 from vcpp_mavlink.qgc_plan import read_plan
 from vcpp_mavlink.wpl import read_wpl
@@ -24,7 +25,7 @@ def written(box_plan, tmp_path_factory):
     for fw in ("ardupilot", "px4"):
         for name in EXPORTERS:
             cls = reg.get(name)
-            cls(cls.Options(firmware=fw)).export(box_plan, out)
+            export_plan(cls(cls.Options(firmware=fw)), box_plan, out)
     return out
 
 

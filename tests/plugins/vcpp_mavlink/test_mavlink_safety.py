@@ -10,7 +10,7 @@ import trimesh
 
 from vcpp.errors import UnsafePlanError
 from vcpp.plugins import load_plugins
-from vcpp.stages import Leg, Route
+from vcpp.stages import Leg, Route, export_plan
 from vcpp_mavlink.clearance import path_clearance
 
 
@@ -46,7 +46,7 @@ def colliding(plan):
 def test_every_flight_exporter_refuses_a_colliding_mission(name, box_plan, tmp_path):
     cls = load_plugins().exporters.get(name)
     with pytest.raises(UnsafePlanError, match=r"sortie 1 segment 2 .* passes 0\.00 m from a surface; the clearance is 2 m"):
-        cls(cls.Options()).export(colliding(box_plan), tmp_path)
+        export_plan(cls(cls.Options()), colliding(box_plan), tmp_path)
     assert list(tmp_path.iterdir()) == []
 
 
@@ -61,7 +61,7 @@ def test_the_planned_route_keeps_the_clearance_everywhere(box_plan):
 def test_an_exporter_clearance_stricter_than_the_platform_refuses(box_plan, tmp_path):
     cls = load_plugins().exporters.get("qgc-plan")
     with pytest.raises(UnsafePlanError, match="the clearance is 6 m"):
-        cls(cls.Options(clearance_m=6.0)).export(box_plan, tmp_path)
+        export_plan(cls(cls.Options(clearance_m=6.0)), box_plan, tmp_path)
 
 
 @pytest.fixture(scope="module")
@@ -70,7 +70,7 @@ def written_plan(box_plan, tmp_path_factory):
     reg = load_plugins().exporters
     for name in ("plan-json", "qgc-plan", "mission-summary"):
         cls = reg.get(name)
-        cls(cls.Options()).export(box_plan, out)
+        export_plan(cls(cls.Options()), box_plan, out)
     return out
 
 
@@ -110,8 +110,8 @@ def test_exporters_refuse_flights_outside_the_altitude_band_or_the_geofence(box_
     cls = load_plugins().exporters.get("wpl")
     low = min(vp[2] for vp in box_plan.viewpoints.positions_m)
     with pytest.raises(UnsafePlanError, match=r"m above ground, outside \[.*\] m"):
-        cls(cls.Options()).export(with_extras(box_plan, min_altitude_m=low + 0.5), tmp_path)
+        export_plan(cls(cls.Options()), with_extras(box_plan, min_altitude_m=low + 0.5), tmp_path)
     tiny = [[-3.0, -3.0], [3.0, -3.0], [3.0, 3.0], [-3.0, 3.0]]
     with pytest.raises(UnsafePlanError, match="is outside the geofence"):
-        cls(cls.Options()).export(with_extras(box_plan, geofence_m=tiny), tmp_path)
+        export_plan(cls(cls.Options()), with_extras(box_plan, geofence_m=tiny), tmp_path)
     assert list(tmp_path.iterdir()) == []

@@ -12,6 +12,7 @@ import pytest
 
 from vcpp.cli import main
 from vcpp.plugins import load_plugins
+from vcpp.stages import export_plan
 from vcpp_mavlink.link import LinkError, VehicleLink
 from vcpp_mavlink.qgc_plan import read_plan
 from vcpp_mavlink.source import load_source
@@ -25,7 +26,7 @@ def plan_dir(box_plan, tmp_path_factory):
     out = tmp_path_factory.mktemp("upload")
     cls = load_plugins().exporters.get("qgc-plan")
     for fw in ("ardupilot", "px4"):
-        cls(cls.Options(firmware=fw)).export(box_plan, out)
+        export_plan(cls(cls.Options(firmware=fw)), box_plan, out)
     return out
 
 
@@ -180,7 +181,7 @@ def load_source_items(plan):
 def test_a_plan_with_a_geofence_uploads_the_fence_first(tmp_path, autopilot, peers, capsys):
     plan = peers.plan_box(tmp_path, 'geofence_m = [[-40.0, -40.0], [40.0, -40.0], [40.0, 40.0], [-40.0, 40.0]]')
     cls = load_plugins().exporters.get("qgc-plan")
-    cls(cls.Options(firmware="px4")).export(plan, tmp_path)
+    export_plan(cls(cls.Options(firmware="px4")), plan, tmp_path)
     fence = read_plan(tmp_path / "mission_px4.plan")[1]["geoFence"]["polygons"][0]["polygon"]
     assert len(fence) == 4
     rc = main(["upload", str(tmp_path / "mission_px4.plan"), "--connect", f"udpout:127.0.0.1:{autopilot.port}"])

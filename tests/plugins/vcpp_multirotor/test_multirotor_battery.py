@@ -11,7 +11,7 @@ from vcpp.errors import StageError
 from vcpp.model.scene import GeoOrigin, Scene
 from vcpp.model.viewpoints import Viewpoints
 from vcpp.options import parse_options
-from vcpp.stages import Selection
+from vcpp.stages import Selection, export_plan
 from vcpp_multirotor.battery import split_sorties
 from vcpp_multirotor.platform import MultirotorPlatform
 
@@ -71,7 +71,7 @@ def test_each_sortie_is_its_own_mission_file(tmp_path, box_plan_split):
     reg = load_plugins().exporters
     for name in ("qgc-plan", "wpl"):
         cls = reg.get(name)
-        cls(cls.Options(firmware="px4")).export(plan, tmp_path)
+        export_plan(cls(cls.Options(firmware="px4")), plan, tmp_path)
     names = sorted(p.name for p in tmp_path.iterdir())
     assert names == sorted([f"mission_px4_sortie{k}.plan" for k in range(1, n + 1)]
                            + [f"mission_px4_sortie{k}.waypoints" for k in range(1, n + 1)])

@@ -13,7 +13,7 @@ from vcpp.model.patches import Patches
 from vcpp.model.scene import Scene
 from vcpp.model.viewpoints import Viewpoints
 from vcpp.progress import Progress
-from vcpp.stages import StageContext
+from vcpp.stages import StageContext, visibility_matrix
 from vcpp.testing import instantiate
 from vcpp_pinhole.pinhole import PinholeVisibility
 box = trimesh.creation.box(extents=[4.0, 4.0, 4.0])
@@ -21,7 +21,7 @@ patches = Patches(triangles_m=box.triangles, normals=box.face_normals, part=np.z
 camera = Camera.from_fov(width_px=640, height_px=480, hfov_deg=70.0, depth_min_m=1.0, depth_max_m=30.0,
                          max_incidence_rad=math.radians(80.0))
 vps = Viewpoints.looking(np.array([[10.0, 0.0, 0.0]]), np.array([[-1.0, 0.0, 0.0]]))
-vis = instantiate(PinholeVisibility).compute(Scene(targets=(box,), obstacles=(), ground_z_m=None), patches,
+vis = visibility_matrix(instantiate(PinholeVisibility), Scene(targets=(box,), obstacles=(), ground_z_m=None), patches,
                                              camera, vps, StageContext(mission_dir=".", rng=None, progress=Progress(True)))
 print(vis.nnz)
 """

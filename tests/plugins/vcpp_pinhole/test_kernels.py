@@ -10,6 +10,7 @@ from vcpp.model.camera import Camera
 from vcpp.model.patches import Patches
 from vcpp.model.scene import Scene
 from vcpp.model.viewpoints import Viewpoints
+from vcpp.stages import visibility_matrix
 from vcpp.testing import context, instantiate
 from vcpp_pinhole.csr_jit import clear_csr
 from vcpp_pinhole.frustum import frustum_pairs
@@ -101,7 +102,7 @@ def test_a_model_called_again_with_other_patches_does_not_reuse_the_old_ones():
         patches = Patches(triangles_m=tri, normals=n / np.linalg.norm(n, axis=1, keepdims=True),
                           part=np.zeros(len(tri), int))
         scene = Scene(targets=(trimesh.Trimesh(tri[0], [[0, 1, 2]], process=False),), obstacles=(), ground_z_m=None)
-        return bool(model.compute(scene, patches, camera, vps, context()).toarray()[0, 0])
+        return bool(visibility_matrix(model, scene, patches, camera, vps, context()).toarray()[0, 0])
 
     facing = np.array([[[0.0, -0.05, -0.05], [0.0, 0.1, 0.0], [0.0, -0.05, 0.05]]])
     assert one(facing) and not one(facing[:, ::-1]) and one(facing)  # the reversed patch faces away
@@ -129,9 +130,9 @@ def test_casting_on_several_threads_gives_the_one_thread_answer(small):
     pinhole.RAY_BATCH = 64  # many small batches, so the workers interleave
     try:
         numba.set_num_threads(1)
-        one = instantiate(PinholeVisibility).compute(*args)
+        one = visibility_matrix(instantiate(PinholeVisibility), *args)
         numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
-        several = instantiate(PinholeVisibility).compute(*args)
+        several = visibility_matrix(instantiate(PinholeVisibility), *args)
     finally:
         pinhole.RAY_BATCH = before
         numba.set_num_threads(threads)
@@ -162,9 +163,9 @@ CAMERA_01 = Camera.from_35mm(width_px=3000, height_px=2000, focal_35mm_mm=20.0, 
 
 def test_small_chunks_give_the_one_chunk_and_the_numpy_matrix():
     scene, patches, vps = _row_of_boxes(6)
-    whole = instantiate(PinholeVisibility).compute(scene, patches, CAMERA_01, vps, context())
-    chunked = instantiate(PinholeVisibility, {"chunk_pairs": 1000}).compute(scene, patches, CAMERA_01, vps, context())
-    plain = instantiate(PinholeVisibility, {"backend": "numpy", "chunk_pairs": 20_000}).compute(
+    whole = visibility_matrix(instantiate(PinholeVisibility), scene, patches, CAMERA_01, vps, context())
+    chunked = visibility_matrix(instantiate(PinholeVisibility, {"chunk_pairs": 1000}), scene, patches, CAMERA_01, vps, context())
+    plain = visibility_matrix(instantiate(PinholeVisibility, {"backend": "numpy", "chunk_pairs": 20_000}),
         scene, patches, CAMERA_01, vps, context())
     assert whole.nnz > 20 * 1000  # so 1,000-pair chunks do cut the viewpoints into many runs
     assert (whole != chunked).nnz == 0 and (whole != plain).nnz == 0

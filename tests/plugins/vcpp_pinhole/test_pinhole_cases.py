@@ -10,6 +10,7 @@ from vcpp.model.camera import Camera
 from vcpp.model.patches import Patches
 from vcpp.model.scene import Scene
 from vcpp.model.viewpoints import Viewpoints
+from vcpp.stages import visibility_matrix
 from vcpp.testing import context, instantiate
 from vcpp_pinhole.pinhole import PinholeVisibility
 
@@ -33,7 +34,7 @@ def visible(position, look_at=(0.0, 0.0, 0.0), test="centre", obstacles=(), tri=
     position = np.asarray(position, float)
     vps = Viewpoints.looking(position[None], (np.asarray(look_at) - position)[None])
     model = instantiate(PinholeVisibility, {"test": test})
-    return bool(model.compute(scene(obstacles), patches(tri), CAM, vps, context()).toarray()[0, 0])
+    return bool(visibility_matrix(model, scene(obstacles), patches(tri), CAM, vps, context()).toarray()[0, 0])
 
 
 def test_seen_head_on():
@@ -82,13 +83,13 @@ def test_vertices_mode_needs_the_whole_patch():
 
 
 def test_matrix_shape_and_many_viewpoints(small):
-    vis = instantiate(PinholeVisibility).compute(small.scene, small.patches, small.camera, small.candidates, context())
+    vis = visibility_matrix(instantiate(PinholeVisibility), small.scene, small.patches, small.camera, small.candidates, context())
     assert vis.shape == (len(small.candidates), len(small.patches)) and vis.dtype == bool
     # chunking must not change the answer
-    fine = instantiate(PinholeVisibility, {"chunk_pairs": 1000}).compute(
+    fine = visibility_matrix(instantiate(PinholeVisibility, {"chunk_pairs": 1000}),
         small.scene, small.patches, small.camera, small.candidates, context())
     assert (vis != fine).nnz == 0
-    reference = instantiate(PinholeVisibility, {"backend": "numpy"}).compute(
+    reference = visibility_matrix(instantiate(PinholeVisibility, {"backend": "numpy"}),
         small.scene, small.patches, small.camera, small.candidates, context())
     assert (vis != reference).nnz == 0  # the compiled kernel agrees with the plain numpy tests
     rows_sorted = all(np.all(np.diff(vis.indices[a:b]) > 0) for a, b in zip(vis.indptr[:-1], vis.indptr[1:]))
@@ -97,10 +98,10 @@ def test_matrix_shape_and_many_viewpoints(small):
 
 def test_kernel_matches_numpy_in_vertices_mode(small):
     args = (small.scene, small.patches, small.camera, small.candidates, context())
-    jit = instantiate(PinholeVisibility, {"test": "vertices"}).compute(*args)
-    ref = instantiate(PinholeVisibility, {"test": "vertices", "backend": "numpy"}).compute(*args)
+    jit = visibility_matrix(instantiate(PinholeVisibility, {"test": "vertices"}), *args)
+    ref = visibility_matrix(instantiate(PinholeVisibility, {"test": "vertices", "backend": "numpy"}), *args)
     assert jit.nnz > 0 and (jit != ref).nnz == 0
-    centre = instantiate(PinholeVisibility).compute(*args)
+    centre = visibility_matrix(instantiate(PinholeVisibility), *args)
     assert jit.nnz < centre.nnz  # whole patches are a stricter test than their centres
 
 
@@ -117,7 +118,7 @@ def _seen(scene, surface_patches, eyes, test="centre"):
     eyes = np.asarray(eyes, float)
     vps = Viewpoints.looking(eyes, scene.target.centroid[None] - eyes)
     model = instantiate(PinholeVisibility, {"test": test})
-    return model.compute(scene, surface_patches, CAM, vps, context()).toarray()
+    return visibility_matrix(model, scene, surface_patches, CAM, vps, context()).toarray()
 
 
 @pytest.mark.parametrize("test", ["centre", "vertices"])

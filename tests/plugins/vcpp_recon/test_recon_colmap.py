@@ -11,7 +11,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from vcpp.errors import InputFileError
-from vcpp.stages import StageContext
+from vcpp.stages import StageContext, run_check
 from vcpp_recon.align import Similarity
 from vcpp_recon.checkers import ColmapChecker
 from vcpp_recon.colmap_text import write_model_text
@@ -36,7 +36,7 @@ def test_full_model_scores_every_camera_placed_and_full_recall(ring_plan, tmp_pa
     plan = load_plan(ring_plan)
     model = write(synthetic_model(plan, np.arange(len(plan.ids)), MODEL_FROM_PLAN), tmp_path / "m", binary)
     assert {p.suffix for p in model.iterdir()} == ({".bin"} if binary else {".txt"})
-    report = ColmapChecker().check(model, ring_plan, tmp_path / "out", ctx())
+    report = run_check(ColmapChecker(), model, ring_plan, tmp_path / "out", ctx())
     m = report.metrics
     assert report.passed, report.lines
     assert m["registered"] == m["placed"] == 36 and m["models"] == 1
@@ -54,7 +54,7 @@ def test_missing_viewpoints_and_one_unreconstructed_side_are_reported(ring_plan,
     keep = np.arange(0, len(plan.ids), 2)
     not_north = lambda p: p[:, 1] < 5.9  # no points on the north wall (y = +6 m)
     model = write(synthetic_model(plan, keep, MODEL_FROM_PLAN, point_mask=not_north), tmp_path / "m", False)
-    report = ColmapChecker().check(model, ring_plan, tmp_path / "out", ctx())
+    report = run_check(ColmapChecker(), model, ring_plan, tmp_path / "out", ctx())
     m = report.metrics
     assert m["registered"] == m["placed"] == 18
     assert m["missing"] == [plan.ids[k] for k in range(1, 36, 2)]
@@ -71,7 +71,7 @@ def test_completeness_map_is_a_coloured_mesh_of_the_patches(ring_plan, tmp_path,
     plan = load_plan(ring_plan)
     not_north = lambda p: p[:, 1] < 5.9
     model = write(synthetic_model(plan, np.arange(36), MODEL_FROM_PLAN, point_mask=not_north), tmp_path / "m", True)
-    ColmapChecker().check(model, ring_plan, tmp_path / "out", ctx())
+    run_check(ColmapChecker(), model, ring_plan, tmp_path / "out", ctx())
     mesh = trimesh.load(tmp_path / "out" / "colmap_completeness.ply", process=False)
     assert len(mesh.faces) == len(plan.patches)
     colours = mesh.visual.face_colors
@@ -86,16 +86,16 @@ def test_model_folder_with_missing_files_is_reported(ring_plan, tmp_path, synthe
     model = write(synthetic_model(plan, np.arange(36), MODEL_FROM_PLAN), tmp_path / "m", False)
     (model / "points3D.txt").unlink()
     with pytest.raises(InputFileError, match=r"not a COLMAP model \(missing points3D.txt\|.bin"):
-        ColmapChecker().check(model, ring_plan, tmp_path / "out", ctx())
+        run_check(ColmapChecker(), model, ring_plan, tmp_path / "out", ctx())
     with pytest.raises(InputFileError, match="COLMAP model folder not found"):
-        ColmapChecker().check(tmp_path / "nowhere", ring_plan, tmp_path / "out", ctx())
+        run_check(ColmapChecker(), tmp_path / "nowhere", ring_plan, tmp_path / "out", ctx())
 
 
 def test_empty_reconstruction_is_reported(ring_plan, tmp_path):
     empty = pycolmap.Reconstruction()
     model = write(empty, tmp_path / "m", True)
     with pytest.raises(InputFileError, match="has no registered images"):
-        ColmapChecker().check(model, ring_plan, tmp_path / "out", ctx())
+        run_check(ColmapChecker(), model, ring_plan, tmp_path / "out", ctx())
 
 
 def test_image_names_matching_no_viewpoint_are_reported(ring_plan, tmp_path, synthetic_model):
@@ -103,18 +103,18 @@ def test_image_names_matching_no_viewpoint_are_reported(ring_plan, tmp_path, syn
     names = [f"DJI_{k:04d}.JPG" for k in range(36)]
     model = write(synthetic_model(plan, np.arange(36), MODEL_FROM_PLAN, names=names), tmp_path / "m", False)
     with pytest.raises(InputFileError, match="no image name in the model matches a planned viewpoint id"):
-        ColmapChecker().check(model, ring_plan, tmp_path / "out", ctx())
+        run_check(ColmapChecker(), model, ring_plan, tmp_path / "out", ctx())
 
 
 def test_colmap_checker_needs_the_plan(tmp_path):
     with pytest.raises(InputFileError, match="--plan"):
-        ColmapChecker().check(tmp_path, None, tmp_path / "out", ctx())
+        run_check(ColmapChecker(), tmp_path, None, tmp_path / "out", ctx())
 
 
 def test_model_in_sparse_0_subfolder_is_found(ring_plan, tmp_path, synthetic_model):
     plan = load_plan(ring_plan)
     write(synthetic_model(plan, np.arange(36), MODEL_FROM_PLAN), tmp_path / "proj" / "sparse" / "0", True)
-    report = ColmapChecker().check(tmp_path / "proj", ring_plan, tmp_path / "out", ctx())
+    report = run_check(ColmapChecker(), tmp_path / "proj", ring_plan, tmp_path / "out", ctx())
     assert report.metrics["placed"] == 36
 
 
@@ -143,7 +143,7 @@ def test_exported_planned_model_reads_back_with_the_planned_poses(ring_plan, tmp
 def test_exported_planned_model_scores_as_placed_but_without_points(ring_plan, tmp_path, synthetic_model):
     plan = load_plan(ring_plan)
     write_model_text(plan.camera, plan.viewpoints, [f"{i}.jpg" for i in plan.ids], tmp_path / "colmap")
-    report = ColmapChecker().check(tmp_path / "colmap", ring_plan, tmp_path / "out", ctx())
+    report = run_check(ColmapChecker(), tmp_path / "colmap", ring_plan, tmp_path / "out", ctx())
     assert report.metrics["placed"] == 36 and report.metrics["points"] == 0
     assert report.metrics["surface"][0]["recall"] == 0.0
     assert not report.passed and "recall 0.00 < 0.50" in report.lines[-2]
@@ -160,7 +160,7 @@ def test_images_named_by_the_camera_are_matched_by_their_gps_positions(ring_plan
     rows = ["name,lat_deg,lon_deg,alt_m"] + [f"{n},{a:.10f},{b:.10f},{c:.4f}" for n, a, b, c in zip(names, lat, lon, alt)]
     (tmp_path / "gps.csv").write_text("\n".join(rows[:30]) + "\n")  # six photos lost their GPS tag
     checker = ColmapChecker(ColmapChecker.Options(positions_csv=str(tmp_path / "gps.csv")))
-    report = checker.check(model, ring_plan, tmp_path / "out", ctx())
+    report = run_check(checker, model, ring_plan, tmp_path / "out", ctx())
     assert report.metrics["registered"] == report.metrics["placed"] == 36
     assert report.metrics["position_error_m"]["max"] < 1e-6  # scored against the plan, not the GPS
     assert any("36 images matched to viewpoints by recorded position" in line for line in report.lines)
@@ -172,7 +172,7 @@ def test_positions_file_without_a_known_header_is_reported(ring_plan, tmp_path, 
     (tmp_path / "gps.csv").write_text("file,x,y,z\na,1,2,3\n")
     checker = ColmapChecker(ColmapChecker.Options(positions_csv=str(tmp_path / "gps.csv")))
     with pytest.raises(InputFileError, match="need a header name,lat_deg,lon_deg,alt_m or name,east_m"):
-        checker.check(model, ring_plan, tmp_path / "out", ctx())
+        run_check(checker, model, ring_plan, tmp_path / "out", ctx())
 
 
 def test_a_project_split_into_sub_models_counts_as_several_models(ring_plan, tmp_path, synthetic_model):
@@ -180,7 +180,7 @@ def test_a_project_split_into_sub_models_counts_as_several_models(ring_plan, tmp
     write(synthetic_model(plan, np.arange(0, 24), MODEL_FROM_PLAN), tmp_path / "proj" / "sparse" / "0", True)
     other = Similarity(scale=3.0, rotation=np.eye(3), translation_m=np.zeros(3))  # its own frame
     write(synthetic_model(plan, np.arange(22, 36), other), tmp_path / "proj" / "sparse" / "1", True)
-    report = ColmapChecker().check(tmp_path / "proj", ring_plan, tmp_path / "out", ctx())
+    report = run_check(ColmapChecker(), tmp_path / "proj", ring_plan, tmp_path / "out", ctx())
     m = report.metrics
     assert m["model_sizes"] == [24, 14] and m["models"] == 2
     assert m["registered"] == m["placed"] == 24  # the largest model is the one scored
@@ -193,7 +193,7 @@ def test_an_overlapping_partial_model_does_not_count_as_a_split(ring_plan, tmp_p
     plan = load_plan(ring_plan)
     write(synthetic_model(plan, np.arange(36), MODEL_FROM_PLAN), tmp_path / "proj" / "0", True)
     write(synthetic_model(plan, np.arange(5, 16), MODEL_FROM_PLAN), tmp_path / "proj" / "1", True)
-    report = ColmapChecker().check(tmp_path / "proj", ring_plan, tmp_path / "out", ctx())
+    report = run_check(ColmapChecker(), tmp_path / "proj", ring_plan, tmp_path / "out", ctx())
     assert report.metrics["model_sizes"] == [36, 11] and report.metrics["models"] == 1
     assert report.passed
 
@@ -202,7 +202,7 @@ def test_recon_on_a_folder_without_a_plan_is_reported(tmp_path):
     from vcpp_recon.checkers import ReconChecker
 
     with pytest.raises(InputFileError, match="not a plan folder"):
-        ReconChecker().check(tmp_path, None, tmp_path / "out", ctx())
+        run_check(ReconChecker(), tmp_path, None, tmp_path / "out", ctx())
     assert not (tmp_path / "out").exists()
 
 
@@ -211,7 +211,7 @@ def test_recon_on_a_plan_without_viewpoints_is_reported(tmp_path, write_plan):
 
     plan = write_plan(tmp_path / "plan", np.zeros((0, 3)), np.zeros((0, 3, 3)))
     with pytest.raises(InputFileError, match="the plan has no viewpoints to check"):
-        ReconChecker().check(plan, None, tmp_path / "out", ctx())
+        run_check(ReconChecker(), plan, None, tmp_path / "out", ctx())
 
 
 def test_three_cameras_0_7_m_off_in_a_noisy_model_are_reported_misplaced(ring_plan, tmp_path, synthetic_model):
@@ -223,7 +223,7 @@ def test_three_cameras_0_7_m_off_in_a_noisy_model_are_reported_misplaced(ring_pl
     offsets[off] += [0.0, 0.0, 0.7]
     model = write(synthetic_model(plan, np.arange(36), MODEL_FROM_PLAN, centre_offsets_m=offsets),
                   tmp_path / "m", True)
-    report = ColmapChecker().check(model, ring_plan, tmp_path / "out", ctx())
+    report = run_check(ColmapChecker(), model, ring_plan, tmp_path / "out", ctx())
     m = report.metrics
     assert m["misplaced"] == [plan.ids[k] for k in off] and m["placed"] == 33
     errors = np.array([v["position_error_m"] for v in m["viewpoints"]])
@@ -241,7 +241,7 @@ def test_the_same_noisy_model_scores_the_same_whatever_the_seed(ring_plan, tmp_p
     offsets = np.random.default_rng(8).normal(scale=0.1, size=(36, 3))
     model = write(synthetic_model(plan, np.arange(36), MODEL_FROM_PLAN, centre_offsets_m=offsets),
                   tmp_path / "m", True)
-    reports = [ColmapChecker().check(model, ring_plan, tmp_path / f"out{s}",
+    reports = [run_check(ColmapChecker(), model, ring_plan, tmp_path / f"out{s}",
                                      StageContext(mission_dir=Path("."), rng=np.random.default_rng(s)))
                for s in (1, 2)]
     a, b = (r.metrics for r in reports)
@@ -252,5 +252,5 @@ def test_the_same_noisy_model_scores_the_same_whatever_the_seed(ring_plan, tmp_p
 def test_a_model_in_kaptures_reconstruction_folder_is_found(ring_plan, tmp_path, synthetic_model):
     plan = load_plan(ring_plan)
     write(synthetic_model(plan, np.arange(36), MODEL_FROM_PLAN), tmp_path / "kapture" / "reconstruction", False)
-    report = ColmapChecker().check(tmp_path / "kapture", ring_plan, tmp_path / "out", ctx())
+    report = run_check(ColmapChecker(), tmp_path / "kapture", ring_plan, tmp_path / "out", ctx())
     assert report.metrics["placed"] == 36

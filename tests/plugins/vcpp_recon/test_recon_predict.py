@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from vcpp.stages import CheckReport, StageContext
+from vcpp.stages import CheckReport, StageContext, run_check
 from vcpp_recon.checkers import ColmapChecker, ReconChecker
 from vcpp_recon.options import ReconOptions
 
@@ -26,7 +26,7 @@ WALLS = ("north", "east", "south", "west")
 def predict(write_plan, folder: Path, positions, rotations):
     plan = write_plan(folder / "plan", positions, rotations)
     ctx = StageContext(mission_dir=folder, rng=np.random.default_rng(11))
-    return ReconChecker(OPTIONS).check(plan, None, folder / "out", ctx)
+    return run_check(ReconChecker(OPTIONS), plan, None, folder / "out", ctx)
 
 
 @pytest.fixture(scope="session")
@@ -86,7 +86,7 @@ def test_two_seeds_are_reported_with_their_spread_and_the_verdict_counts_them(fu
 
 def test_check_colmap_scores_the_kept_model_exactly_as_recon_did(full, tmp_path):
     folder = Path(full.files[0]).parent
-    again = ColmapChecker().check(folder / "recon_model", folder.parent / "plan", tmp_path,
+    again = run_check(ColmapChecker(), folder / "recon_model", folder.parent / "plan", tmp_path,
                                   StageContext(mission_dir=tmp_path, rng=np.random.default_rng(99)))
     a, b = full.metrics, again.metrics
     assert again.passed == (not a["runs"][0]["failures"])
@@ -120,7 +120,7 @@ def test_spatial_matching_with_position_priors_gives_a_metric_model(tmp_path, wr
     plan = write_plan(tmp_path / "plan", *ring_views)
     options = ReconOptions(matching="spatial", position_priors=True, keep_images=False,
                            init_min_inliers=50, register_min_inliers=15)
-    report = ReconChecker(options).check(plan, None, tmp_path / "out",
+    report = run_check(ReconChecker(options), plan, None, tmp_path / "out",
                                          StageContext(mission_dir=tmp_path, rng=np.random.default_rng(3)))
     m = report.metrics
     assert m["matching"] == "spatial" and m["verified_pairs"] < 36 * 35 / 2
@@ -140,7 +140,7 @@ def test_the_colmap_program_gives_a_second_opinion_scored_the_same_way(tmp_path,
     plan = write_plan(tmp_path / "plan", *ring_views)
     options = ReconOptions(engine="colmap-cli", init_min_inliers=50, register_min_inliers=15,
                            keep_images=False)
-    report = ReconChecker(options).check(plan, None, tmp_path / "out",
+    report = run_check(ReconChecker(options), plan, None, tmp_path / "out",
                                          StageContext(mission_dir=tmp_path, rng=np.random.default_rng(11)))
     m = report.metrics
     assert m["engine"] == "colmap-cli" and m["matching"] == "exhaustive"

@@ -81,7 +81,7 @@ def test_visibility(cls, small):
 
 @pytest.mark.parametrize("cls", stages("solvers"))
 def test_solver(cls, small):
-    testing.check_solver(cls, testing.problem_for(cls, PLUGINS.registries, small))
+    testing.check_solver(cls, testing.problem_for(cls, PLUGINS.registries, small), registries=PLUGINS.registries)
 
 
 @pytest.mark.parametrize("cls", stages("platforms"))

@@ -27,6 +27,7 @@ from vcpp.model.plan import Coverage
 from vcpp.model.requirement import Requirement
 from vcpp.options import parse_options
 from vcpp.plugins import load_plugins
+from vcpp.pipeline import resolve_uses
 from vcpp.stages import CoverProblem, SamplingProblem, StageContext, tour_time_s, visibility_matrix
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -171,7 +172,8 @@ def run_solver(plugins, name: str, problem: CoverProblem, travel, trials: int, g
     cycles, counts, walls = [], [], []
     for trial in range(trials):
         solver = stage(plugins, "solvers", name, opts)
-        tctx = StageContext(mission_dir=ROOT, rng=np.random.default_rng(seed * 1000 + trial))
+        tctx = StageContext(mission_dir=ROOT, rng=np.random.default_rng(seed * 1000 + trial),
+                            stages=resolve_uses({name: solver}, plugins.registries))
         t0 = time.perf_counter()
         try:
             sel = solver.solve(problem, tctx)

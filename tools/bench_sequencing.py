@@ -54,6 +54,7 @@ def uav_problem(path: Path, seed: int, plugins, overrides: dict | None = None):
 
 def run_solver(name: str, options: dict, mission, stages, scene, cands, vis, seed: int, plugins) -> dict:
     from vcpp.options import parse_options
+    from vcpp.pipeline import resolve_uses
     from vcpp.stages import CoverProblem, StageContext
 
     name, _, extra = name.partition(":")  # "rkga-sctsp:seed_cover=greedy,population=300"
@@ -64,7 +65,8 @@ def run_solver(name: str, options: dict, mission, stages, scene, cands, vis, see
         table[key] = int(value) if value.isdigit() else value
     solver = cls(parse_options(cls.Options, table, name))
     platform = stages["platform"]
-    ctx = StageContext(mission_dir=mission.directory, rng=np.random.default_rng(seed))
+    ctx = StageContext(mission_dir=mission.directory, rng=np.random.default_rng(seed),
+                       stages=resolve_uses({name: solver}, plugins.registries))
     travel = platform.travel_model(scene, cands, ctx)
     problem = CoverProblem(visibility=vis, requirement=mission.requirement, candidates=cands,
                            travel=travel if cls.sequencing else None)
@@ -127,6 +129,7 @@ def vs_lkh(plugins, solvers, log, missions=VS_LKH_MISSIONS) -> list[dict]:
     exact travel against LKH-3's on the same nodes and exact legs; and the routed mission."""
     import tomllib
     from vcpp.options import parse_options
+    from vcpp.pipeline import resolve_uses
     from vcpp.stages import CoverProblem, StageContext
 
     rows = []
@@ -139,11 +142,13 @@ def vs_lkh(plugins, solvers, log, missions=VS_LKH_MISSIONS) -> list[dict]:
         for solver in solvers:
             cls = plugins.solvers.get(solver)
             opts = own if solver == own_name else {k: v for k, v in VS_LKH_GA.items() if k in cls.Options.__dataclass_fields__}
-            ctx = StageContext(mission_dir=mission.directory, rng=np.random.default_rng(mission.seed))
+            solver_stage = cls(parse_options(cls.Options, opts, solver))
+            ctx = StageContext(mission_dir=mission.directory, rng=np.random.default_rng(mission.seed),
+                               stages=resolve_uses({solver: solver_stage}, plugins.registries))
             travel = stages["platform"].travel_model(scene, cands, ctx)
             problem = CoverProblem(visibility=vis, requirement=mission.requirement, candidates=cands, travel=travel)
             start, cpu = time.perf_counter(), time.process_time()
-            sel = cls(parse_options(cls.Options, opts, solver)).solve(problem, ctx)
+            sel = solver_stage.solve(problem, ctx)
             solve_s, cpu_s = time.perf_counter() - start, time.process_time() - cpu
             ref = lkh_reference_s(travel, sel.nodes)
             route = stages["platform"].route(scene, cands, sel, travel, ctx)

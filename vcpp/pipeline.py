@@ -6,7 +6,7 @@ import dataclasses
 import time
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any, Iterator, Mapping
 
 import numpy as np
 
@@ -22,6 +22,7 @@ from vcpp.registry import Registry
 from vcpp.kinds import BY_TABLE
 from vcpp.stages import (CoverProblem, SamplingProblem, StageContext, prepare, realisable, sampling_rounds,
                          visibility_matrix)
+from vcpp.stages.base import uses_of
 from vcpp.stages.protocol import capability
 
 KIND_REGISTRY = {table: kind.key for table, kind in BY_TABLE.items()}
@@ -59,9 +60,35 @@ def build_stages(mission: Mission, plugins: Plugins) -> dict[str, Any]:
             for kind, spec in mission.stages.items()}
 
 
-def context(mission: Mission, progress: Progress | None = None) -> StageContext:
+def resolve_uses(stages: Mapping[str, Any], registries: Mapping[str, Registry]) -> dict[tuple[str, str], Any]:
+    """An instance (default options) of every stage that ``stages`` (mission table -> stage)
+    declare in ``uses``, and of those they use in turn: checked now, so a misspelt name fails
+    when the mission loads, with the option that names it and the closest installed name."""
+    resolved: dict[tuple[str, str], Any] = {}
+    pending = [(where, stage) for where, stage in stages.items()]
+    while pending:
+        where, stage = pending.pop()
+        for use in uses_of(stage):
+            registry = registries[use.kind]
+            for name in use.names(stage.options):
+                if (use.kind, name) in resolved or (use.optional and name not in registry):
+                    continue
+                field = f"{where}.{use.option}" if use.option else where
+                try:
+                    cls = registry.get(name)
+                except Exception as exc:
+                    raise MissionError(field, str(exc)) from None
+                helper = cls(parse_options(cls.Options, {}, field))
+                resolved[(use.kind, name)] = helper
+                pending.append((f"{registry.kind} '{name}'", helper))
+    return resolved
+
+
+def context(mission: Mission, progress: Progress | None = None,
+            uses: Mapping[tuple[str, str], Any] | None = None) -> StageContext:
+    """The run's context; ``uses`` the stages resolved for it (see ``resolve_uses``)."""
     return StageContext(mission_dir=mission.directory, rng=np.random.default_rng(mission.seed),
-                        progress=progress or Progress.quiet())
+                        progress=progress or Progress.quiet(), stages=dict(uses or {}))
 
 
 def build_scene(mission: Mission, stages: dict[str, Any], ctx: StageContext):
@@ -83,7 +110,7 @@ def run(mission: Mission, plugins: Plugins | None = None, progress: Progress | N
                 raise MissionError(table, f"no plugin plans [{table}] missions (see `vcpp plugins`)")
             return plugins.commands.get(table)().plan_mission(mission, plugins, progress)
     stages = build_stages(mission, plugins)
-    ctx = context(mission, progress)
+    ctx = context(mission, progress, resolve_uses(stages, plugins.registries))
     timer = Timer()
     with timer("target"):
         scene = build_scene(mission, stages, ctx)

@@ -28,6 +28,7 @@ from vcpp.model.viewpoints import Viewpoints
 from vcpp.options import option_docs, parse_options
 from vcpp.stages import (HOME, CheckReport, CoverProblem, SamplingProblem, Selection, StageContext, Visibility,
                          VisibilityProblem, export_plan, prepare, realisable, run_check, visibility_matrix)
+from vcpp.stages.base import uses_of
 from vcpp.stages.protocol import capability, mismatches
 
 
@@ -66,8 +67,22 @@ def check_options(cls: type) -> None:
                              "means ('(none: ...)', '(unset: ...)' or '(default: ...)')")
 
 
-def context(seed: int = 0, mission_dir: Path | None = None) -> StageContext:
-    return StageContext(mission_dir=mission_dir or Path.cwd(), rng=np.random.default_rng(seed))
+def context(seed: int = 0, mission_dir: Path | None = None, uses: dict | None = None) -> StageContext:
+    """A context for one stage call; ``uses`` the stages it calls (see ``uses_for``)."""
+    return StageContext(mission_dir=mission_dir or Path.cwd(), rng=np.random.default_rng(seed),
+                        stages=uses or {})
+
+
+def uses_for(stage: Any, registries=None) -> dict:
+    """The instances of the stages ``stage`` declares in ``uses``, resolved from ``registries``
+    as the pipeline does when a mission loads."""
+    from vcpp.pipeline import resolve_uses
+
+    if not uses_of(stage):
+        return {}
+    if registries is None:
+        raise TypeError(f"{stage.name} declares 'uses': pass the registries to resolve them from")
+    return resolve_uses({stage.name: stage}, registries)
 
 
 # -- shared small instance -------------------------------------------------------------------------
@@ -236,14 +251,15 @@ def check_visibility(cls: type, small: SmallProblem) -> sp.csr_matrix:
     return vis
 
 
-def check_solver(cls: type, small: SmallProblem, travel=None) -> Selection:
+def check_solver(cls: type, small: SmallProblem, travel=None, registries=None) -> Selection:
     check_shape(cls, "solvers", "C0")
     solver = instantiate(cls)
+    uses = uses_for(solver, registries)
     if getattr(cls, "sequencing", False) and travel is None:
         travel = small.platform.travel_model(small.scene, small.candidates, context())
     problem = CoverProblem(visibility=small.visibility, requirement=small.requirement,
                            candidates=small.candidates, travel=travel)
-    sel = solver.solve(problem, context(5))
+    sel = solver.solve(problem, context(5, uses=uses))
     if not isinstance(sel, Selection):
         _fail("C1", cls, f"solve() returned {type(sel).__name__}, not Selection")
     chosen = np.asarray(sel.chosen)
@@ -256,7 +272,7 @@ def check_solver(cls: type, small: SmallProblem, travel=None) -> Selection:
         _fail("C4", cls, f"status {sel.status!r} but the requirement is not met ({cov.covered_ratio:.3f})")
     if getattr(cls, "sequencing", False):
         _check_sequence(cls, sel, travel)
-    again = instantiate(cls).solve(problem, context(5))
+    again = instantiate(cls).solve(problem, context(5, uses=uses))
     if not np.array_equal(np.asarray(again.chosen), chosen):
         _fail("C7", cls, "same seed must give the same selection")
     return sel

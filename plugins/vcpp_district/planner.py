@@ -8,7 +8,7 @@ from vcpp import __version__
 from vcpp.errors import MissionError
 from vcpp.model.mission import Mission
 from vcpp.model.plan import Plan
-from vcpp.pipeline import Timer, build_scene, build_stages, context, make_stage
+from vcpp.pipeline import Timer, build_scene, build_stages, context, make_stage, resolve_uses
 from vcpp.plugins import Plugins, load_plugins
 from vcpp.progress import Progress
 
@@ -24,7 +24,7 @@ def plan_district(mission: Mission, plugins: Plugins | None = None, options: Dis
     plugins = plugins or load_plugins()
     options = options or DistrictOptions()
     stages = build_stages(mission, plugins)
-    ctx = context(mission, progress)
+    ctx = context(mission, progress, resolve_uses(stages, plugins.registries))
     timer = Timer()
     with timer("target"):
         scene = build_scene(mission, stages, ctx)

@@ -11,7 +11,7 @@ import numpy as np
 from vcpp.model.mission import Mission, StageSpec
 from vcpp.model.patches import Patches
 from vcpp.model.viewpoints import Viewpoints
-from vcpp.pipeline import Timer, build_stages, make_stage, view_plan
+from vcpp.pipeline import Timer, build_stages, make_stage, resolve_uses, view_plan
 from vcpp.plugins import load_plugins
 from vcpp.stages import StageContext
 
@@ -46,10 +46,11 @@ def solve_subproblem(mission: Mission, sub: SubProblem, fallback: StageSpec | No
     cpu0 = time.process_time()
     plugins = load_plugins()
     stages = build_stages(mission, plugins)
+    uses = resolve_uses(stages, plugins.registries)
     timer = Timer()
-    best = _attempt(mission, stages, sub, timer, 0)
+    best = _attempt(mission, stages, sub, timer, 0, uses)
     if not best["met"] and fallback is not None:
-        other = _attempt(mission, {**stages, "sampler": make_stage(plugins.samplers, fallback)}, sub, timer, 1)
+        other = _attempt(mission, {**stages, "sampler": make_stage(plugins.samplers, fallback)}, sub, timer, 1, uses)
         if other["seen"] > best["seen"]:
             best = other
     return SubResult(index=sub.index, name=sub.name, patches=best["patches"], chosen=best["chosen"],
@@ -57,9 +58,9 @@ def solve_subproblem(mission: Mission, sub: SubProblem, fallback: StageSpec | No
                      cpu_s=time.process_time() - cpu0, sampler=best["sampler"])
 
 
-def _attempt(mission: Mission, stages: dict, sub: SubProblem, timer: Timer, attempt: int) -> dict:
+def _attempt(mission: Mission, stages: dict, sub: SubProblem, timer: Timer, attempt: int, uses: dict) -> dict:
     rng = np.random.default_rng(sub_seed(mission.seed, sub.index) + ([attempt] if attempt else []))
-    ctx = StageContext(mission_dir=mission.directory, rng=rng)
+    ctx = StageContext(mission_dir=mission.directory, rng=rng, stages=uses)
     patches, candidates, visibility, selection, _ = view_plan(mission, stages, sub.scene, ctx, timer)
     chosen = np.asarray(selection.chosen, int)
     counts = np.asarray(visibility[chosen].sum(axis=0)).ravel()

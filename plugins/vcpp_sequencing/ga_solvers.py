@@ -14,7 +14,7 @@ from typing import ClassVar
 import numpy as np
 
 from vcpp.options import Annotated, Interval
-from vcpp.stages.base import StageBase, StageContext
+from vcpp.stages.base import StageBase, StageContext, Uses
 from vcpp.stages.solver import CoverProblem, Selection
 from vcpp_sequencing import decoders, ga
 from vcpp_sequencing.cover import cover_by_name
@@ -26,6 +26,7 @@ from vcpp_sequencing.tours import tour_for_set
 
 class _GaSolver(StageBase):
     sequencing: ClassVar[bool] = True
+    uses: ClassVar[tuple[Uses, ...]] = (Uses("solvers", option="seed_cover"),)
     conformance_options: ClassVar[dict] = {"population": 60, "generations": 30, "stall_generations": 10}
 
     def _prepare(self, problem: CoverProblem) -> Instance:
@@ -109,6 +110,7 @@ class RkgaTsp(_GaSolver):
     """The thesis's GA for the TSP on a fixed cover (by default the ``greedy`` solver's)."""
 
     name: ClassVar[str] = "rkga-tsp"
+    uses: ClassVar[tuple[Uses, ...]] = (Uses("solvers", option="cover"),)
 
     @dataclass(frozen=True, kw_only=True)
     class Options(GaOptions):
@@ -140,6 +142,7 @@ class GaScpGaTsp(RkgaTsp):
     the ``seed_cover`` solution, as ch. 4 does with greedy), then the GA-TSP."""
 
     name: ClassVar[str] = "ga-scp+ga-tsp"
+    uses: ClassVar[tuple[Uses, ...]] = (Uses("solvers", option="seed_cover"),)
 
     @dataclass(frozen=True, kw_only=True)
     class Options(GaOptions):
@@ -158,6 +161,7 @@ class GreedyScpGtsp(_GaSolver):
     the chosen clusters (with the swap improvement)."""
 
     name: ClassVar[str] = "greedy-scp+gtsp"
+    uses: ClassVar[tuple[Uses, ...]] = (Uses("solvers", option="cover"),)
 
     @dataclass(frozen=True, kw_only=True)
     class Options(GaOptions):

@@ -10,7 +10,7 @@ import numpy as np
 from vcpp import progress
 from vcpp.errors import StageError
 from vcpp.options import Annotated, Ge, Interval, MinLen
-from vcpp.stages.base import StageBase, StageContext
+from vcpp.stages.base import StageBase, StageContext, Uses
 from vcpp.stages.solver import CoverProblem, Selection
 from vcpp_sequencing import ils
 from vcpp_sequencing.cover import cover_by_name
@@ -27,13 +27,14 @@ ILS_SLACK = 0.05
 
 
 class LkhSolver(StageBase):
-    """A cover (the ``cover`` solver, looked up by name), then the LKH-3 tour through it with
-    home as the depot; with clusters (arm configurations) a GTSP by the Noon-Bean transformation,
+    """A cover (by the ``cover`` solver, resolved when the mission loads), then the LKH-3 tour
+    through it with home as the depot; with clusters (arm configurations) a GTSP by the Noon-Bean transformation,
     node choice re-optimised exactly for the final order. Searches on lower bounds, then makes the
     tour's legs exact (``travel_s``) and re-solves while they were dearer than assumed."""
 
     name: ClassVar[str] = "lkh"
     sequencing: ClassVar[bool] = True
+    uses: ClassVar[tuple[Uses, ...]] = (Uses("solvers", option="cover"),)
 
     @dataclass(frozen=True, kw_only=True)
     class Options(LkhOptions):
@@ -49,15 +50,15 @@ class LkhSolver(StageBase):
 
 
 class CoverLkhLs(StageBase):
-    """Ours: for each cover in ``covers`` (solvers looked up by name; names not installed are
-    skipped, at least one must run) the LKH-3 tour, then drop / swap / merge moves on the
-    viewpoint set (judged on omega_0 * k + tour time), the tour re-solved after each pass; from
+    """Ours: for each cover in ``covers`` (solvers resolved when the mission loads) the LKH-3
+    tour, then drop / swap / merge moves on the viewpoint set (judged on omega_0 * k + tour time), the tour re-solved after each pass; from
     the best, ``restarts`` rounds of iterated local search (drop a ``perturb_share`` of the views,
     repair with a travel-aware greedy, re-tour, improve; keep what is better). Lower bounds
     during the search, exact legs (``travel_s``) for the kept tour."""
 
     name: ClassVar[str] = "cover-lkh-ls"
     sequencing: ClassVar[bool] = True
+    uses: ClassVar[tuple[Uses, ...]] = (Uses("solvers", option="covers"),)
 
     @dataclass(frozen=True, kw_only=True)
     class Options(LkhOptions):
@@ -76,22 +77,11 @@ class CoverLkhLs(StageBase):
         inst = build_instance(problem, self.name, self.options.costs)
         rng = ctx.child_rng()
         seed = int(rng.integers(1, 2**31 - 1))
-        starts, skipped = self._covers(problem, inst, ctx)
+        starts = {n: cover_by_name(n, problem, inst, ctx) for n in self.options.covers}
         stats = {"passes": 0, "accepted_restarts": 0}
         best = _lazy(inst, self.options.exact_rounds, lambda: self._search(inst, starts, seed, rng, stats))
         return final_selection(inst, *best[1:3], seed=seed, info={
-            "covers": {name: len(c) for name, c in starts.items()}, "skipped_covers": skipped,
-            "rounds": best[3], **stats})
-
-    def _covers(self, problem, inst, ctx) -> tuple[dict[str, np.ndarray], list[str]]:
-        import vcpp.plugins
-
-        installed = vcpp.plugins.load_plugins().solvers
-        names = [n for n in self.options.covers if n in installed]
-        skipped = [n for n in self.options.covers if n not in installed]
-        if not names:
-            raise StageError(f"solver '{self.name}': none of the covers {list(self.options.covers)} is installed")
-        return {n: cover_by_name(n, problem, inst, ctx) for n in names}, skipped
+            "covers": {name: len(c) for name, c in starts.items()}, "rounds": best[3], **stats})
 
     def _search(self, inst: Instance, starts: dict[str, np.ndarray], seed: int, rng, stats: dict):
         opts = self.options

@@ -9,14 +9,14 @@ from typing import ClassVar
 import numpy as np
 
 from vcpp.options import Annotated, Ge, Gt, Interval, Options
-from vcpp.stages.base import StageBase, StageContext
+from vcpp.stages.base import StageBase, StageContext, Uses
 from vcpp.stages.solver import CoverProblem, Selection
 
 from vcpp_algorithms.multicover import CoverTarget, as_csr, prune
 from vcpp_viewplan import row_generation
 from vcpp_viewplan.highs_cover import MipOutcome, cover_model, run_mip
 from vcpp_viewplan.lp_round import lp_round
-from vcpp_viewplan.warm import greedy_start
+from vcpp_viewplan.warm import GREEDY_USE, greedy_start
 
 
 class IlpSolver(StageBase):
@@ -37,6 +37,7 @@ class IlpSolver(StageBase):
     """
 
     name: ClassVar[str] = "ilp"
+    uses: ClassVar[tuple[Uses, ...]] = (GREEDY_USE,)  # the warm start
     sequencing: ClassVar[bool] = False
     conformance_options: ClassVar[dict] = {"time_limit_s": 5.0}
 

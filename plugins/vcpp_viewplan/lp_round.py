@@ -11,14 +11,14 @@ import numpy as np
 import scipy.sparse as sp
 
 from vcpp.options import Annotated, Gt, Options
-from vcpp.stages.base import StageBase, StageContext
+from vcpp.stages.base import StageBase, StageContext, Uses
 from vcpp.stages.solver import CoverProblem, Selection
 
 from vcpp_algorithms.multicover import CoverState, CoverTarget, as_csr
 from vcpp_viewplan import row_generation
 from vcpp_viewplan.cover_moves import CoverMoves
 from vcpp_viewplan.highs_cover import cover_model, lp_relaxation, run_mip
-from vcpp_viewplan.warm import greedy_start
+from vcpp_viewplan.warm import GREEDY_USE, greedy_start
 
 
 @dataclass
@@ -131,6 +131,7 @@ class LpRoundSolver(StageBase):
     "optimal" when the cover reaches the LP bound (``lower_bound``), else "heuristic"."""
 
     name: ClassVar[str] = "lp-round"
+    uses: ClassVar[tuple[Uses, ...]] = (GREEDY_USE,)  # the warm start
     sequencing: ClassVar[bool] = False
     conformance_options: ClassVar[dict] = {"time_limit_s": 2.0}
 

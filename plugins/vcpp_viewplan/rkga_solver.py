@@ -10,13 +10,13 @@ from typing import ClassVar
 import numpy as np
 
 from vcpp.options import Annotated, Ge, Interval
-from vcpp.stages.base import StageBase, StageContext
+from vcpp.stages.base import StageBase, StageContext, Uses
 from vcpp.stages.solver import CoverProblem, Selection
 
 from vcpp_algorithms.rkga import GaParameters, RkgaConfig, StallGenerations, TimeLimit, keys_for_order, minimise
 from vcpp_algorithms.multicover import CoverTarget, as_csr, prune
 from vcpp_viewplan.decoder import decode_order, prefix_lengths, sorted_prefix
-from vcpp_viewplan.warm import greedy_start
+from vcpp_viewplan.warm import GREEDY_USE, greedy_start
 
 
 class RkgaSolver(StageBase):
@@ -28,6 +28,7 @@ class RkgaSolver(StageBase):
     best decodes per generation drop redundant viewpoints and write the shorter cover back."""
 
     name: ClassVar[str] = "rkga"
+    uses: ClassVar[tuple[Uses, ...]] = (GREEDY_USE,)  # the warm start
     sequencing: ClassVar[bool] = False
     conformance_options: ClassVar[dict] = {"population": 40, "generations": 5}
 

@@ -9,7 +9,7 @@ from vcpp.model.mission import load_mission
 from vcpp.outputs import write_outputs
 from vcpp.pipeline import run
 from vcpp.plugins import load_plugins
-from vcpp.stages import StageContext
+from vcpp.stages import StageContext, run_check
 
 MISSIONS = Path(__file__).resolve().parents[3] / "missions"
 
@@ -36,7 +36,7 @@ def test_arm_mission_end_to_end(mission, dof, tmp_path, recheck_coverage):
     assert platform["cycle_s"] == pytest.approx(doc["cycle_s"])
     assert len(platform["configurations"]) == len(plan_json["viewpoints"]) == len(platform["scan_times_s"])
     checker = plugins.checkers.get("arm-trajectory")()
-    report = checker.check(tmp_path, None, tmp_path / "check", StageContext(mission_dir=tmp_path, rng=np.random.default_rng(0)))
+    report = run_check(checker, tmp_path, None, tmp_path / "check", StageContext(mission_dir=tmp_path, rng=np.random.default_rng(0)))
     assert report.passed, report.lines
     assert report.metrics["min_clearance_m"] > 0.0
     from .conftest import assert_interpolation_holds

@@ -13,18 +13,20 @@ from vcpp.errors import MissionError, StageError
 from vcpp.options import parse_options
 from vcpp.plugins import load_plugins
 from vcpp.stages import CoverProblem, StageContext, tour_time_s
-from vcpp.testing import check_solver
+from vcpp.testing import check_solver, uses_for
 
 NAMES = ["lkh", "cover-lkh-ls", "rkga-sctsp", "rkga-scgtsp", "rkga-tsp", "greedy-scp+ga-tsp",
          "ga-scp+ga-tsp", "greedy-scp+gtsp", "tsp"]
-SOLVERS = load_plugins().solvers
+PLUGINS = load_plugins()
+SOLVERS = PLUGINS.solvers
 
 
 def solve(name, problem, seed=3, **options):
     cls = SOLVERS.get(name)
     table = {**(SMALL_GA if "population" in cls.Options.__dataclass_fields__ else {}), **options}
     solver = cls(parse_options(cls.Options, table, name))
-    return solver.solve(problem, StageContext(mission_dir=Path("."), rng=np.random.default_rng(seed)))
+    return solver.solve(problem, StageContext(mission_dir=Path("."), rng=np.random.default_rng(seed),
+                                              stages=uses_for(solver, PLUGINS.registries)))
 
 
 def assert_feasible(problem, sel):
@@ -146,7 +148,7 @@ def test_bad_options_name_the_field(name, table, field):
 
 @pytest.mark.parametrize("name", NAMES)
 def test_conformance_with_clusters(name, clustered):
-    check_solver(SOLVERS.get(name), _Small(clustered), travel=clustered.travel)
+    check_solver(SOLVERS.get(name), _Small(clustered), travel=clustered.travel, registries=PLUGINS.registries)
 
 
 class _Small:

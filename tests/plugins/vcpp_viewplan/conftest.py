@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import itertools
 from pathlib import Path
 
@@ -22,8 +23,16 @@ def problem(vis, requirement: Requirement, positions=None) -> CoverProblem:
                         candidates=Viewpoints.looking(pos, np.tile([1.0, 0.0, 0.0], (n, 1))))
 
 
+@functools.cache
+def _greedy():
+    from vcpp.plugins import load_plugins
+
+    return load_plugins().solvers.get("greedy")()
+
+
 def ctx(seed: int = 0) -> StageContext:
-    return StageContext(mission_dir=Path("."), rng=np.random.default_rng(seed))
+    """With the installed `greedy` solver, which the warm-started solvers declare in ``uses``."""
+    return StageContext(mission_dir=Path("."), rng=np.random.default_rng(seed), stages={("solvers", "greedy"): _greedy()})
 
 
 def brute_force_min(vis: np.ndarray, gamma: int, needed: int) -> int | None:

@@ -19,8 +19,8 @@ def test_sampler_conformance(small, cls):
 
 
 @pytest.mark.parametrize("cls", [RkgaSolver, IlpSolver, ConnectedGreedySolver, ConnectedIlpSolver], ids=lambda c: c.name)
-def test_solver_conformance(small, cls):
-    sel = testing.check_solver(cls, small)
+def test_solver_conformance(small, cls, plugins):
+    sel = testing.check_solver(cls, small, registries=plugins.registries)
     assert len(sel.chosen) > 0
 
 

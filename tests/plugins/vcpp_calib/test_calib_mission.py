@@ -63,11 +63,11 @@ def test_mission_60_plans_with_the_calibrated_arm(tmp_path):
     cell = json.loads((tmp_path / "arm_cell.json").read_text())
     assert cell["calibration"] == "arm_calibration.json" and cell["payload_kg"] == 2.0
     from vcpp.plugins import load_plugins
-    from vcpp.stages import StageContext
+    from vcpp.stages import StageContext, run_check
 
     checker = load_plugins().checkers.get("arm-trajectory")()
     ctx = StageContext(mission_dir=tmp_path, rng=np.random.default_rng(0))
-    report = checker.check(tmp_path, None, tmp_path / "check", ctx)
+    report = run_check(checker, tmp_path, None, tmp_path / "check", ctx)
     assert report.passed, report.lines
     poses = report.metrics["scan_poses"]
     assert poses["model"] == "calibrated" and poses["against"] == "plan.json viewpoints"
@@ -75,5 +75,5 @@ def test_mission_60_plans_with_the_calibrated_arm(tmp_path):
     # the same plan judged with the nominal model misses its viewpoints by millimetres: caught
     cell["calibration"] = None
     (tmp_path / "arm_cell.json").write_text(json.dumps(cell))
-    report = checker.check(tmp_path, None, tmp_path / "check2", ctx)
+    report = run_check(checker, tmp_path, None, tmp_path / "check2", ctx)
     assert not report.passed and report.metrics["scan_poses"]["max_position_mm"] > 2.0

@@ -12,6 +12,7 @@ import pytest
 
 from vcpp.cli import main
 from vcpp.plugins import load_plugins
+from vcpp.stages import export_plan
 from vcpp_mavlink.qgc_plan import read_plan
 
 FLEET = 'name = "multirotor-fleet"\nvehicles = 2\nhomes_m = [[-20.0, -20.0, 0.0], [20.0, 20.0, 0.0]]\n' \
@@ -31,7 +32,7 @@ def fleet_dir(tmp_path_factory, peers):
     exporters = load_plugins().exporters
     for name in ("qgc-plan", "wpl", "flight-geojson", "flight-kml", "mission-summary"):
         cls = exporters.get(name)
-        cls(cls.Options(firmware="px4")).export(plan, out)
+        export_plan(cls(cls.Options(firmware="px4")), plan, out)
     return out, plan
 
 

@@ -12,7 +12,7 @@ import numpy as np
 
 from vcpp.atomic import atomic_open
 from vcpp.model.plan import Plan
-from vcpp.pipeline import make_stage
+from vcpp.pipeline import build_results, make_stage
 from vcpp.plugins import Plugins
 from vcpp.stages import CheckReport, StageContext, export_plan, run_check
 
@@ -20,7 +20,7 @@ from vcpp.stages import CheckReport, StageContext, export_plan, run_check
 def write_outputs(plan: Plan, out_dir: Path, plugins: Plugins, ctx: StageContext | None = None) -> list[Path]:
     """Run every exporter into a staging folder; move the files into ``out_dir`` only when all
     succeeded, so a failure leaves no partial output (ctx None: the plan's mission context)."""
-    exporters = [make_stage(plugins.exporters, spec) for spec in plan.mission.outputs]
+    exporters = build_results(plan.mission, plugins)[0]
     out_dir = Path(out_dir)
     out_dir.parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", dir=out_dir.parent))

@@ -60,6 +60,12 @@ def build_stages(mission: Mission, plugins: Plugins) -> dict[str, Any]:
             for kind, spec in mission.stages.items()}
 
 
+def build_results(mission: Mission, plugins: Plugins) -> tuple[list[Any], list[Any]]:
+    """The mission's exporters ([[outputs]]) and checkers ([[checks]]), instantiated."""
+    return ([make_stage(plugins.exporters, spec) for spec in mission.outputs],
+            [make_stage(plugins.checkers, spec) for spec in mission.checks])
+
+
 def resolve_uses(stages: Mapping[str, Any], registries: Mapping[str, Registry]) -> dict[tuple[str, str], Any]:
     """An instance (default options) of every stage that ``stages`` (mission table -> stage)
     declare in ``uses``, and of those they use in turn: checked now, so a misspelt name fails
@@ -110,6 +116,7 @@ def run(mission: Mission, plugins: Plugins | None = None, progress: Progress | N
                 raise MissionError(table, f"no plugin plans [{table}] missions (see `vcpp plugins`)")
             return plugins.commands.get(table)().plan_mission(mission, plugins, progress)
     stages = build_stages(mission, plugins)
+    build_results(mission, plugins)  # a wrong [[outputs]] or [[checks]] fails now, not after planning
     ctx = context(mission, progress, resolve_uses(stages, plugins.registries))
     timer = Timer()
     with timer("target"):

@@ -1,4 +1,6 @@
-"""The `spiral` sampler: candidates on a helix around the target, looking at its axis."""
+"""The `spiral` sampler: candidates on a helix around the target, looking at its axis.
+
+It implements the `vcpp.stages.Sampler` Protocol: ``sample(problem, ctx) -> Viewpoints``."""
 
 from __future__ import annotations
 

@@ -1,5 +1,6 @@
 """A third-party plugin installed into a throw-away venv is listed, plans, and is gone when
-uninstalled; a plugin that fails to import is listed as unavailable, never breaking vcpp."""
+uninstalled; a plugin that fails to import is listed as unavailable, never breaking vcpp; a plugin
+written for the stage shape before #12 is refused in one line naming it and what changed."""
 
 import json
 import os
@@ -106,3 +107,64 @@ def test_broken_plugin_is_listed_unavailable(env_python, tmp_path):
         assert done.stdout.strip() == "ok"
     finally:
         pip(env_python, "uninstall", "-y", "vcpp-broken")
+
+
+OLD_EXPORTER = textwrap.dedent("""
+    from dataclasses import dataclass
+
+    from vcpp.options import Options
+
+
+    class OldCsvExporter:
+        \"\"\"Written for the exporter shape before #12: export(plan, out_dir), no context.\"\"\"
+
+        name = "old-csv"
+
+        @dataclass(frozen=True, kw_only=True)
+        class Options(Options):
+            pass
+
+        def __init__(self, options=None):
+            self.options = options
+
+        def export(self, plan, out_dir):
+            path = out_dir / "old.csv"
+            path.write_text("x")
+            return [path]
+""")
+
+
+def test_plugin_of_the_old_shape_gets_a_clear_error(env_python, tmp_path):
+    dist = tmp_path / "old"
+    (dist / "vcpp_oldcsv").mkdir(parents=True)
+    (dist / "vcpp_oldcsv" / "__init__.py").write_text(
+        "import vcpp\n\n\n@vcpp.hookimpl\ndef vcpp_register_exporters(register):\n"
+        "    register.lazy('old-csv', 'vcpp_oldcsv.exporter:OldCsvExporter')\n")
+    (dist / "vcpp_oldcsv" / "exporter.py").write_text(OLD_EXPORTER)
+    (dist / "pyproject.toml").write_text(textwrap.dedent("""
+        [build-system]
+        requires = ["setuptools>=64"]
+        build-backend = "setuptools.build_meta"
+        [project]
+        name = "vcpp-oldcsv"
+        version = "0.0.1"
+        [project.entry-points.vcpp]
+        oldcsv = "vcpp_oldcsv"
+        [tool.setuptools]
+        packages = ["vcpp_oldcsv"]
+    """))
+    pip(env_python, "install", str(dist))
+    try:
+        line = ("plugin 'oldcsv': exporter 'old-csv' (vcpp_oldcsv.exporter.OldCsvExporter) does not fit the "
+                "exporter contract: export(plan, out_dir) where vcpp calls export(problem, ctx) "
+                "(see vcpp's docs/architecture.md)")
+        mission = tmp_path / "old.toml"
+        mission.write_text(MISSION.read_text() + '\n[[outputs]]\nname = "old-csv"\n')
+        done = run(env_python, "-m", "vcpp.cli", "plan", str(mission), "-o", str(tmp_path / "out"), "--quiet")
+        assert done.returncode == 2, done.stdout + done.stderr
+        assert done.stderr.strip().splitlines()[-1].endswith(line), done.stderr
+        assert not (tmp_path / "out").exists()  # refused before anything was planned or written
+        listed = run(env_python, "-m", "vcpp.cli", "plugins", "--check")
+        assert line in listed.stdout + listed.stderr
+    finally:
+        pip(env_python, "uninstall", "-y", "vcpp-oldcsv")

@@ -110,13 +110,13 @@ def build_scene(mission: Mission, stages: dict[str, Any], ctx: StageContext):
 def run(mission: Mission, plugins: Plugins | None = None, progress: Progress | None = None) -> Plan:
     """Plan a mission end to end (no files written; see vcpp.outputs.write_outputs)."""
     plugins = plugins or load_plugins()
+    build_results(mission, plugins)  # a wrong [[outputs]] or [[checks]] fails now, not after planning
     for table in PLANNER_TABLES:  # e.g. [district]: the plugin command of that name plans it
         if table in mission.raw:
             if table not in plugins.commands.names():
                 raise MissionError(table, f"no plugin plans [{table}] missions (see `vcpp plugins`)")
             return plugins.commands.get(table)().plan_mission(mission, plugins, progress)
     stages = build_stages(mission, plugins)
-    build_results(mission, plugins)  # a wrong [[outputs]] or [[checks]] fails now, not after planning
     ctx = context(mission, progress, resolve_uses(stages, plugins.registries))
     timer = Timer()
     with timer("target"):

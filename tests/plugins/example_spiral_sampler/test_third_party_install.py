@@ -61,6 +61,28 @@ def pip(py: Path, *args):
     return done
 
 
+def distribution(where: Path, name: str, files: dict[str, str]) -> Path:
+    """A source distribution ``vcpp-NAME`` 0.0.1 whose package ``vcpp_NAME`` (``files``) is the
+    entry point ``NAME`` of the vcpp group."""
+    dist = where / name
+    (dist / f"vcpp_{name}").mkdir(parents=True)
+    for file, text in files.items():
+        (dist / f"vcpp_{name}" / file).write_text(text)
+    (dist / "pyproject.toml").write_text(textwrap.dedent(f"""
+        [build-system]
+        requires = ["setuptools>=64"]
+        build-backend = "setuptools.build_meta"
+        [project]
+        name = "vcpp-{name}"
+        version = "0.0.1"
+        [project.entry-points.vcpp]
+        {name} = "vcpp_{name}"
+        [tool.setuptools]
+        packages = ["vcpp_{name}"]
+    """))
+    return dist
+
+
 def test_install_list_plan_uninstall(env_python, tmp_path):
     assert "spiral" not in plugin_rows(env_python)
     source = tmp_path / "src"  # build a copy, so the checkout gets no build/ or egg-info
@@ -83,21 +105,7 @@ def test_install_list_plan_uninstall(env_python, tmp_path):
 
 
 def test_broken_plugin_is_listed_unavailable(env_python, tmp_path):
-    dist = tmp_path / "broken"
-    (dist / "vcpp_broken").mkdir(parents=True)
-    (dist / "vcpp_broken" / "__init__.py").write_text("import a_module_that_does_not_exist\n")
-    (dist / "pyproject.toml").write_text(textwrap.dedent("""
-        [build-system]
-        requires = ["setuptools>=64"]
-        build-backend = "setuptools.build_meta"
-        [project]
-        name = "vcpp-broken"
-        version = "0.0.1"
-        [project.entry-points.vcpp]
-        broken = "vcpp_broken"
-        [tool.setuptools]
-        packages = ["vcpp_broken"]
-    """))
+    dist = distribution(tmp_path, "broken", {"__init__.py": "import a_module_that_does_not_exist\n"})
     pip(env_python, "install", str(dist))
     try:
         rows = plugin_rows(env_python)
@@ -135,24 +143,9 @@ OLD_EXPORTER = textwrap.dedent("""
 
 
 def test_plugin_of_the_old_shape_gets_a_clear_error(env_python, tmp_path):
-    dist = tmp_path / "old"
-    (dist / "vcpp_oldcsv").mkdir(parents=True)
-    (dist / "vcpp_oldcsv" / "__init__.py").write_text(
-        "import vcpp\n\n\n@vcpp.hookimpl\ndef vcpp_register_exporters(register):\n"
-        "    register.lazy('old-csv', 'vcpp_oldcsv.exporter:OldCsvExporter')\n")
-    (dist / "vcpp_oldcsv" / "exporter.py").write_text(OLD_EXPORTER)
-    (dist / "pyproject.toml").write_text(textwrap.dedent("""
-        [build-system]
-        requires = ["setuptools>=64"]
-        build-backend = "setuptools.build_meta"
-        [project]
-        name = "vcpp-oldcsv"
-        version = "0.0.1"
-        [project.entry-points.vcpp]
-        oldcsv = "vcpp_oldcsv"
-        [tool.setuptools]
-        packages = ["vcpp_oldcsv"]
-    """))
+    hook = ("import vcpp\n\n\n@vcpp.hookimpl\ndef vcpp_register_exporters(register):\n"
+            "    register.lazy('old-csv', 'vcpp_oldcsv.exporter:OldCsvExporter')\n")
+    dist = distribution(tmp_path, "oldcsv", {"__init__.py": hook, "exporter.py": OLD_EXPORTER})
     pip(env_python, "install", str(dist))
     try:
         line = ("plugin 'oldcsv': exporter 'old-csv' (vcpp_oldcsv.exporter.OldCsvExporter) does not fit the "

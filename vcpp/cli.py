@@ -152,7 +152,7 @@ def cmd_scene(args, plugins) -> int:
         scene = build_scene(mission, stages, context(mission, progress))
     for path in write_scene_dir(scene, args.out):
         print(f"wrote {path}")
-    for line in scene.info.get("summary_lines", ()):
+    for line in scene.summary.lines:
         print(line)
     return 0
 

@@ -14,7 +14,7 @@ def plan_summary(plan: Plan, out_dir: Path) -> str:
         o = plan.scene.origin
         lines.append(f"geodetic origin: lat {o.lat_deg:.7f} deg, lon {o.lon_deg:.7f} deg, "
                      f"alt {o.alt_m:.2f} m ({o.alt_ref})")
-    lines.extend(plan.scene.info.get("summary_lines", ()))
+    lines.extend(plan.scene.summary.lines)
     info = plan.patches.info
     spread = f" (area cv {info['area_cv']:.2f})" if "area_cv" in info else ""
     if info.get("enclosed_dropped"):

@@ -26,7 +26,7 @@ def write_scene_dir(scene: Scene, out_dir: Path) -> list[Path]:
         parts.add_geometry(mesh, geom_name=_name(scene.obstacle_names, i, "obstacle"))
     written.append(out / "scene.glb")
     written[-1].write_bytes(parts.export(file_type="glb"))
-    geojson = scene.info.get("footprints_geojson")
+    geojson = scene.summary.footprints_geojson
     if geojson:
         written.append(out / "footprints.geojson")
         written[-1].write_text(json.dumps(geojson, indent=1), encoding="utf-8")

@@ -177,12 +177,12 @@ class ArmPlatform(StageBase):
         extras["sampled_roll_deg"] = [_wrap_deg(r + np.degrees(self._applied.get(
             _key(candidates.positions_m[c], candidates.rotations[c]), 0.0)))
             for r, c in zip(extras["scan_roll_deg"], order)]
-        extras["plan_json"] = {key: extras[key] for key in (
+        section = {key: extras[key] for key in (
             "cycle_s", "joint_names", "home", "configurations", "scan_times_s", "scan_roll_deg",
             "sampled_roll_deg", "ik", "motions", "collision_queries")}
         return Route(order=order, legs=legs, home_m=setup.sensor_world(setup.home)[:3, 3],
                      travel_s=float(sum(cycle.leg_durations_s)), inspection_s=cycle.inspection_s * len(order),
-                     nodes=nodes, extras=extras)
+                     nodes=nodes, platform_json=section, extras=extras)
 
     # -- helpers ----------------------------------------------------------------------------
     def setup(self, scene: Scene, ctx: StageContext | None) -> ArmSetup:

@@ -58,8 +58,8 @@ def plan_document(plan: Plan, include_legs: bool = True) -> dict[str, Any]:
         "stages": dict(plan.stages),
         "timings_s": dict(plan.timings_s),
     }
-    if "plan_json" in route.extras:
-        doc["platform"] = dict(route.extras["plan_json"])
+    if route.platform_json is not None:
+        doc["platform"] = dict(route.platform_json)
     if include_legs:
         doc["route"]["legs"] = [{"points_m": leg.points_m.tolist(), "duration_s": leg.duration_s}
                                 for leg in route.legs]
@@ -76,8 +76,8 @@ def scene_section(plan: Plan) -> dict[str, Any]:
     section = {**files, "has_obstacles": bool(scene.obstacles), "ground_z_m": scene.ground_z_m,
                "target_names": list(scene.target_names), "obstacle_names": list(scene.obstacle_names),
                "target_faces": int(sum(len(m.faces) for m in scene.targets))}
-    if "mesh_diagnosis" in scene.info:
-        section["mesh_diagnosis"] = dict(scene.info["mesh_diagnosis"])
+    if scene.summary.diagnosis is not None:
+        section["mesh_diagnosis"] = dict(scene.summary.diagnosis)
     return section
 
 

@@ -10,7 +10,7 @@ import numpy as np
 import trimesh
 
 from vcpp.errors import InputFileError
-from vcpp.model.scene import Scene
+from vcpp.model.scene import ImportSummary, Scene
 from vcpp.stages import StageBase, StageContext
 
 from vcpp_mesh.diagnosis import diagnose_and_repair
@@ -45,8 +45,8 @@ class MeshTarget(StageBase):
         mesh = place(repaired, o, ground)
         extents = "extents " + " x ".join(f"{e:.2f}" for e in mesh.extents) + " m"
         return Scene(targets=(mesh,), ground_z_m=ground, target_names=(path.stem,),
-                     info={"summary_lines": [diagnosis.line(path.name) + f"; {extents}"],
-                           "mesh_diagnosis": diagnosis.to_dict()})
+                     summary=ImportSummary(lines=(diagnosis.line(path.name) + f"; {extents}",),
+                                           diagnosis=diagnosis.to_dict()))
 
 
 def read_mesh(path: Path) -> trimesh.Trimesh:

@@ -130,10 +130,11 @@ class FleetPlatform(MultirotorPlatform):
                  "longest_vehicle_s": longest, "single_vehicle_s": single,
                  "single_vehicle_s_per_vehicle": single / len(plans),
                  "separation_m": self.options.separation_m, "min_separation_m": closest}
-        extras.update(fleet=fleet, plan_json={"fleet": fleet})
+        extras.update(fleet=fleet)
         return Route(order=full, legs=tuple(legs), home_m=travels[0].home_m,
                      travel_s=float(sum(l.duration_s for l in legs)),
-                     inspection_s=travels[0].inspection_s * len(full), nodes=full.copy(), extras=extras)
+                     inspection_s=travels[0].inspection_s * len(full), nodes=full.copy(),
+                     platform_json={"fleet": fleet}, extras=extras)
 
     def _single_s(self, travel, order: np.ndarray) -> float:
         """What one vehicle (the first) would fly for the whole tour, sorties and swaps included."""

@@ -10,7 +10,7 @@ import numpy as np
 from shapely.geometry import Polygon
 
 from vcpp.errors import InputFileError
-from vcpp.model.scene import GeoOrigin, Scene
+from vcpp.model.scene import GeoOrigin, ImportSummary, Scene
 from vcpp.options import Annotated, Check, Ge, Gt, LatLonDeg, Options
 from vcpp.stages.base import StageBase, StageContext
 from vcpp_osm.footprints_geojson import ATTRIBUTION, footprints_collection
@@ -174,11 +174,11 @@ def _scene(result: ImportResult, targets: list[int], obstacles: list[int], path:
     footprints.update(import_summary=summary, import_warnings=list(result.log.warnings))
     info: dict[str, Any] = {
         "import_summary": summary,
-        "summary_lines": summary_lines(path, result, tb, ob, names, hidden, surface),
         "warnings": list(result.log.warnings),
-        "footprints_geojson": footprints,
         "attribution": ATTRIBUTION,
     }
+    report = ImportSummary(lines=tuple(summary_lines(path, result, tb, ob, names, hidden, surface)),
+                           footprints_geojson=footprints)
     return Scene(targets=tuple(meshes), obstacles=tuple(b.mesh for b in ob), ground_z_m=0.0,
                  origin=result.frame.origin, target_names=tuple(names),
-                 obstacle_names=tuple(b.osm_id for b in ob), info=info)
+                 obstacle_names=tuple(b.osm_id for b in ob), summary=report, info=info)

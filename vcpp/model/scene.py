@@ -25,11 +25,27 @@ class GeoOrigin:
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
+class ImportSummary:
+    """What a target adapter reports about the input it read.
+
+    lines              : printed by ``vcpp scene`` and ``vcpp plan`` (one fact each)
+    diagnosis          : JSON-ready findings about the input (e.g. a mesh's defects and repairs),
+                         written into plan.json's ``scene.mesh_diagnosis``
+    footprints_geojson : a GeoJSON FeatureCollection of the targets' and obstacles' footprints,
+                         written by ``vcpp scene`` as footprints.geojson
+    """
+
+    lines: tuple[str, ...] = ()
+    diagnosis: Mapping[str, Any] | None = None
+    footprints_geojson: Mapping[str, Any] | None = None
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
 class Scene:
     """Meshes in the local ENU frame (metres). ``targets`` must be seen; all parts occlude.
 
-    ``ground_z_m`` is the height of a ground plane (None: no ground). ``info`` holds what the target
-    adapter wants reported (e.g. an import summary).
+    ``ground_z_m`` is the height of a ground plane (None: no ground). ``summary`` is the target
+    adapter's import summary; ``info`` holds other data a target hands its own plugin's stages.
     """
 
     targets: tuple[trimesh.Trimesh, ...]
@@ -38,6 +54,7 @@ class Scene:
     origin: GeoOrigin | None = None
     target_names: tuple[str, ...] = ()
     obstacle_names: tuple[str, ...] = ()
+    summary: ImportSummary = field(default_factory=ImportSummary)
     info: Mapping[str, Any] = field(default_factory=dict)
 
     @cached_property

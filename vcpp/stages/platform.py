@@ -31,9 +31,9 @@ class Leg:
 @dataclass(frozen=True, kw_only=True, eq=False)
 class Route:
     """The visit: ``order`` indexes the candidates in visiting order; ``legs`` has len(order)+1
-    moves (home -> first, ..., last -> home). ``extras`` holds platform data for its exporters
-    (e.g. joint trajectories, sorties); ``extras["plan_json"]``, a JSON-ready dict, is written
-    into plan.json as its "platform" section."""
+    moves (home -> first, ..., last -> home). ``platform_json``, a JSON-ready dict, is written
+    into plan.json as its "platform" section. ``extras`` holds platform data for its own
+    plugin's exporters (e.g. joint trajectories, sorties)."""
 
     order: np.ndarray
     legs: tuple[Leg, ...]
@@ -41,6 +41,7 @@ class Route:
     travel_s: float
     inspection_s: float
     nodes: np.ndarray | None = None
+    platform_json: Mapping[str, Any] | None = None
     extras: Mapping[str, Any] = field(default_factory=dict)
 
     @property

@@ -75,15 +75,15 @@ def mesh_scene(path, **options):
 
 def test_open_mesh_is_diagnosed_not_refused(data_dir):
     scene = mesh_scene(data_dir / "meshes" / "teapot.stl", height_m=1.0)
-    d = scene.info["mesh_diagnosis"]
+    d = scene.summary.diagnosis
     assert d["open_boundary_edges"] > 0 and d["closed_shells"] < d["shells"]
-    line = scene.info["summary_lines"][0]
+    line = scene.summary.lines[0]
     assert "open boundary edges" in line and "shell(s)" in line
 
 
 def test_several_bodies_are_made_consistent_and_outward(data_dir):
     scene = mesh_scene(data_dir / "meshes" / "multibody.stl")
-    d = scene.info["mesh_diagnosis"]
+    d = scene.summary.diagnosis
     assert d["shells"] == 2 and d["closed_shells"] == 2 and d["inconsistent_edges"] > 0 and d["repairs"]
     for body in scene.target.split(only_watertight=True):
         assert body.volume > 0  # every body's normals point out after the repair
@@ -94,7 +94,7 @@ def test_flipped_normals_are_turned_outward(tmp_path):
     trimesh.Trimesh(box.vertices, box.faces[:, ::-1], process=False).export(tmp_path / "flipped.stl")
     scene = mesh_scene(tmp_path / "flipped.stl")
     assert scene.target.volume == pytest.approx(24.0)
-    assert any("inside out" in r for r in scene.info["mesh_diagnosis"]["repairs"])
+    assert any("inside out" in r for r in scene.summary.diagnosis["repairs"])
 
 
 def test_duplicate_and_degenerate_faces_are_removed(tmp_path):
@@ -102,7 +102,7 @@ def test_duplicate_and_degenerate_faces_are_removed(tmp_path):
     faces = np.vstack([box.faces, box.faces[:2], [[0, 0, 1]]])
     trimesh.Trimesh(box.vertices, faces, process=False).export(tmp_path / "dup.ply")
     scene = mesh_scene(tmp_path / "dup.ply")
-    d = scene.info["mesh_diagnosis"]
+    d = scene.summary.diagnosis
     assert len(scene.target.faces) == 12 and d["duplicate_faces"] == 2 and scene.target.is_watertight
 
 

@@ -154,7 +154,7 @@ def test_bow_tie_warning_is_printed_on_the_console(tmp_path):
     nodes = [_node(500 + k, x, y) for k, (x, y) in enumerate(pts)]
     osm = _write(tmp_path, _osm(*nodes, _way(5, [500, 501, 502, 503, 500], {"building": "yes", "height": "10"})))
     scene = instantiate(OsmTarget, {"file": str(osm), "targets": ["way/5"]}).build(context())
-    lines = scene.info["summary_lines"]  # what `vcpp scene` and `vcpp plan` print
+    lines = scene.summary.lines  # what `vcpp scene` and `vcpp plan` print
     assert any(line.startswith("osm: warning: way/5: repaired:") and "bow-tie" in line for line in lines)
 
 

@@ -34,7 +34,7 @@ def test_target_by_id_with_neighbours_as_obstacles(archives):
     # the frame sits at the target's centre: its footprint is centred on (0, 0)
     lo, hi = s.target.bounds
     assert np.allclose((lo[:2] + hi[:2]) / 2, 0.0, atol=0.5)
-    features = s.info["footprints_geojson"]["features"]
+    features = s.summary.footprints_geojson["features"]
     roles = {f["properties"]["osm_id"]: f["properties"]["role"] for f in features}
     assert roles == {"relation/6066": "target", **{n: "obstacle" for n in s.obstacle_names}}
     target = shape(features[0]["geometry"])
@@ -60,11 +60,11 @@ def test_info_is_complete_for_the_cli(archives):
     assert summary["heights"] == {"tags": 0, "levels": 1, "default": 7}
     assert summary["skipped"] == {"missing_members": 1, "missing_nodes": 1}
     assert len(info["warnings"]) == summary["warnings"] == 2
-    lines = info["summary_lines"]
+    lines = archives.summary.lines
     assert lines[0].startswith("osm: Helsinki.osm.pbf: 630 buildings read, 8 modelled + 0 building:parts")
     assert "relation/6066 'Kansallisarkisto'" in lines[2]
     assert any("OpenStreetMap contributors, ODbL 1.0" in line for line in lines)
-    fc = info["footprints_geojson"]
+    fc = archives.summary.footprints_geojson
     assert fc["type"] == "FeatureCollection" and fc["license"] == "ODbL-1.0"
     assert fc["import_summary"] == summary and fc["import_warnings"] == info["warnings"]
     props = fc["features"][0]["properties"]
@@ -87,11 +87,11 @@ def test_target_by_name_and_outline_id_give_the_parts_merged_into_one_solid(osm_
     parts_area = sum(m.area for m in by_id.targets)
     assert solid.area < 0.75 * parts_area
     assert by_name.info["import_summary"]["target_meshes"] == 1 and by_name.info["import_summary"]["targets"] == 11
-    assert "as 1 mesh(es) (way/419479428)" in by_name.info["summary_lines"][2]
+    assert "as 1 mesh(es) (way/419479428)" in by_name.summary.lines[2]
 
 
 def test_target_by_point_and_radius(osm_files, archives):
-    feature = archives.info["footprints_geojson"]["features"][0]
+    feature = archives.summary.footprints_geojson["features"][0]
     inside = shape(feature["geometry"]).representative_point()
     s = _build(file=str(osm_files["helsinki"]), point_latlon_deg=[inside.y, inside.x])
     assert s.target_names == ("relation/6066",)  # radius 0: the building under the point
@@ -173,5 +173,5 @@ def test_party_walls_shared_with_neighbours_are_measured(osm_files, archives):
     points, _ = trimesh.sample.sample_surface(s.targets[0], 20000, seed=1)
     _, dist, _ = trimesh.proximity.closest_point(trimesh.util.concatenate(list(s.obstacles)), points)
     assert share == pytest.approx((dist < 0.05).mean(), abs=0.005) and 0.02 < share < 0.04
-    assert any("of the target surface is wall shared with a neighbour" in line for line in s.info["summary_lines"])
+    assert any("of the target surface is wall shared with a neighbour" in line for line in s.summary.lines)
     assert archives.info["import_summary"]["party_wall_m2"] == 0.0  # the archive stands free

@@ -55,7 +55,7 @@ def test_area_polygon_and_bbox_select_the_same_buildings(osm_files):
     by_ring = _build(file=str(osm_files["helsinki"]), area_latlon_deg=[[s, w], [s, e], [n, e], [n, w]])
     assert by_box.target_names == by_ring.target_names and len(by_box.target_names) >= 5
     assert (by_box.origin.lat_deg, by_box.origin.lon_deg) == pytest.approx(((s + n) / 2, (w + e) / 2))
-    features = by_box.info["footprints_geojson"]["features"]
+    features = by_box.summary.footprints_geojson["features"]
     for f in (f for f in features if f["properties"]["role"] == "target"):
         lon, lat = np.array(f["geometry"]["coordinates"][0][0] if f["geometry"]["type"] == "MultiPolygon"
                             else f["geometry"]["coordinates"][0]).T

@@ -8,7 +8,6 @@ from typing import ClassVar
 import numpy as np
 
 from vcpp import progress
-from vcpp.errors import StageError
 from vcpp.options import Annotated, Ge, Interval, MinLen
 from vcpp.stages.base import StageBase, StageContext, Uses
 from vcpp.stages.solver import CoverProblem, Selection
@@ -63,7 +62,7 @@ class CoverLkhLs(StageBase):
     @dataclass(frozen=True, kw_only=True)
     class Options(LkhOptions):
         covers: Annotated[tuple[str, ...], MinLen(1)] = ("greedy", "lp-round")
-        """cover solvers whose covers start the search (names not installed are skipped)"""
+        """cover solvers whose covers start the search (each must be installed: checked when the mission loads)"""
         merge: bool = True
         """also try merge moves: two viewpoints close in the tour replaced by one"""
         max_passes: Annotated[int, Ge(1)] = 10

@@ -36,7 +36,7 @@ def main() -> None:
     from bench_district import mission, unseen_reasons
     from vcpp.pipeline import Timer, build_stages, context
     from vcpp.plugins import load_plugins
-    from vcpp.stages import CoverProblem
+    from vcpp.stages import CoverProblem, visibility_matrix
     from vcpp_district.options import DistrictOptions
     from vcpp_district.planner import plan_district
     from vcpp_multirotor.collision import SceneCollider
@@ -51,7 +51,7 @@ def main() -> None:
         tests it made) between routes, which would make a second route cheaper."""
         stages, ctx, timer = build_stages(m, load_plugins()), context(m), Timer()
         with timer("merge_visibility"):
-            vis = stages["visibility"].compute(plan.scene, plan.patches, m.camera, pooled, ctx)
+            vis = visibility_matrix(stages["visibility"], plan.scene, plan.patches, m.camera, pooled, ctx)
         with timer("merge_solver"):
             sel = stages["solver"].solve(CoverProblem(visibility=vis, requirement=m.requirement,
                                                       candidates=pooled, travel=None), ctx)

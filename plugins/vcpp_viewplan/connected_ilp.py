@@ -26,6 +26,19 @@ class ConnectedIlpSolver(StageBase):
     (a connected selection holding u and v must hold a neighbour of S), and solve again. The
     connected-greedy cover is the warm start and the fallback, so the result is never worse; the
     MIP bound with cuts is a valid lower bound for the connected problem.
+
+    Not exact in seconds on missions 14/15, measured (tools/bench_connected_bound.py, raw record
+    tools/results/viewplan/connected_bound.json): the plain cover optimum is 10 (mission 15) and
+    the best connected cover known 26 (30 before the real-surface patches of issue 13), because
+    ~2/3 of a connected cover are bridges between viewpoints that each see much. Cuts do not
+    close that gap: the LP with rooted node-separator cuts separated at fractional points (max
+    flow) rises from 9.2 to 9.74 in 125 rounds and 3,196 cuts (90 s; 9.79 after 200 rounds in a
+    longer run this session; a prototype arc/arborescence formulation: 9.53 to 9.87 in 240 s),
+    and the hop-diameter bound (farthest pair of patches) is 11, so no bound within reach
+    proves more than ~11 against 26. The fractional LP spreads small x over the dense adjacency (16
+    neighbours per candidate) and pays almost nothing for connectivity. Exact answers are
+    shown only on small instances (tests, against brute force); on the missions the status is
+    "timeout" with the bound reported.
     """
 
     name: ClassVar[str] = "connected-ilp"

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
 
 from vcpp import progress
-from vcpp.options import Annotated, Ge, Interval, MinLen
+from vcpp.options import Annotated, Ge, Gt, Interval, MinLen
 from vcpp.stages.base import StageBase, StageContext, Uses
 from vcpp.stages.solver import CoverProblem, Selection
 from vcpp_sequencing import ils
@@ -53,7 +54,11 @@ class CoverLkhLs(StageBase):
     tour, then drop / swap / merge moves on the viewpoint set (judged on omega_0 * k + tour time), the tour re-solved after each pass; from
     the best, ``restarts`` rounds of iterated local search (drop a ``perturb_share`` of the views,
     repair with a travel-aware greedy, re-tour, improve; keep what is better). Lower bounds
-    during the search, exact legs (``travel_s``) for the kept tour."""
+    during the search, exact legs (``travel_s``) for the kept tour. ``time_limit_s`` bounds the
+    search (wall clock): restarts, descent passes and exact-leg rounds stop when it is spent
+    (``info["stopped_on_time"]``); the covers, their first tours and the final LKH-3 tour always
+    run. Without it a 150-viewpoint set spent minutes in restarts repeated for up to
+    ``exact_rounds`` rounds."""
 
     name: ClassVar[str] = "cover-lkh-ls"
     sequencing: ClassVar[bool] = True
@@ -71,14 +76,21 @@ class CoverLkhLs(StageBase):
         """rounds of iterated local search from the best set (0: none)"""
         perturb_share: Annotated[float, Interval(gt=0, le=1)] = 0.3
         """share of the viewpoints an iterated-local-search round drops before repairing"""
+        time_limit_s: Annotated[float, Gt(0)] | None = 30.0
+        """wall seconds for the search (restarts, descent passes, exact-leg rounds); the covers,
+        their first tours and the final LKH-3 tour always run"""
 
     def solve(self, problem: CoverProblem, ctx: StageContext) -> Selection:
         inst = build_instance(problem, self.name, self.options.costs)
         rng = ctx.child_rng()
         seed = int(rng.integers(1, 2**31 - 1))
+        limit = self.options.time_limit_s
+        deadline = time.perf_counter() + (limit if limit is not None else np.inf)
         starts = {n: cover_by_name(n, problem, inst, ctx) for n in self.options.covers}
-        stats = {"passes": 0, "accepted_restarts": 0}
-        best = _lazy(inst, self.options.exact_rounds, lambda: self._search(inst, starts, seed, rng, stats))
+        stats = {"passes": 0, "restarts_run": 0, "accepted_restarts": 0, "deadline": deadline}
+        best = _lazy(inst, self.options.exact_rounds, lambda: self._search(inst, starts, seed, rng, stats),
+                     deadline)
+        stats["stopped_on_time"] = time.perf_counter() > stats.pop("deadline")
         return final_selection(inst, *best[1:3], seed=seed, info={
             "covers": {name: len(c) for name, c in starts.items()}, "rounds": best[3], **stats})
 
@@ -88,10 +100,13 @@ class CoverLkhLs(StageBase):
                  for s in starts.values()]
         current = min(tours, key=Tour.cost)
         for _ in progress.current().iterate(range(opts.restarts), f"{self.name}: ILS restarts", unit="restart"):
+            if time.perf_counter() > stats["deadline"]:
+                break
+            stats["restarts_run"] += 1
             trial = ils.copy(inst, current)
             ils.perturb(trial, rng, opts.perturb_share)
             ils.repair(trial)
-            improve_set(trial, merge=opts.merge)
+            improve_set(trial, merge=opts.merge, deadline=stats["deadline"])
             if trial.cost() >= current.cost() * (1.0 + ILS_SLACK):
                 continue  # not promising even before re-touring: skip the LKH work
             trial = self._descend(inst, Tour(inst, *tour_for_set(inst, np.array(trial.candidates), opts, seed,
@@ -107,7 +122,7 @@ class CoverLkhLs(StageBase):
 
     def _descend(self, inst: Instance, tour: Tour, seed: int, stats: dict) -> Tour:
         for _ in range(self.options.max_passes):
-            if improve_set(tour, merge=self.options.merge) == 0:
+            if improve_set(tour, merge=self.options.merge, deadline=stats["deadline"]) == 0:
                 break
             stats["passes"] += 1
             new = Tour(inst, *tour_for_set(inst, np.array(tour.candidates), self.options, seed, quick=True))
@@ -116,10 +131,14 @@ class CoverLkhLs(StageBase):
         return tour
 
 
-def _lazy(inst: Instance, rounds: int, search) -> tuple[float, np.ndarray, np.ndarray, int]:
-    """Run ``search`` on the lazy matrix, make its tour exact; repeat while legs were dearer."""
+def _lazy(inst: Instance, rounds: int, search, deadline: float = np.inf,
+          ) -> tuple[float, np.ndarray, np.ndarray, int]:
+    """Run ``search`` on the lazy matrix, make its tour exact; repeat while legs were dearer
+    (and, after the first round, while ``deadline`` (perf_counter) has not passed)."""
     best = (np.inf, None, None, 0)
     for r in range(rounds):
+        if r > 0 and time.perf_counter() > deadline:
+            break
         cands, nodes = search()
         searched = inst.costs.tour_s(nodes)
         exact = inst.costs.tour_exact_s(nodes)

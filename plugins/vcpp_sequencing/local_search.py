@@ -11,6 +11,7 @@ matrix as it stands):
 from __future__ import annotations
 
 import itertools
+import time
 
 import numpy as np
 
@@ -38,10 +39,11 @@ class Tour:
         return self.inst.inspection_s * len(self.nodes) + float(self.inst.costs.matrix[path[:-1], path[1:]].sum())
 
 
-def improve_set(tour: Tour, max_moves: int = 200, merge: bool = True) -> int:
-    """Apply best-improving moves until none helps (or ``max_moves``); returns moves made."""
+def improve_set(tour: Tour, max_moves: int = 200, merge: bool = True, deadline: float = np.inf) -> int:
+    """Apply best-improving moves until none helps (or ``max_moves``, or time.perf_counter()
+    passes ``deadline``); returns moves made."""
     moves = 0
-    while moves < max_moves:
+    while moves < max_moves and time.perf_counter() <= deadline:
         move = _best_drop(tour) or _best_swap(tour) or (_best_merge(tour) if merge else None)
         if move is None:
             break

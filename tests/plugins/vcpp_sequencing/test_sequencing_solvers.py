@@ -95,6 +95,18 @@ def test_cover_lkh_ls_trades_views_for_travel():
     assert ls.objective < lkh.objective
 
 
+def test_cover_lkh_ls_time_limit_stops_the_search_not_the_answer():
+    """A budget spent at once: no ILS restart runs, the answer is still a feasible cover with an
+    exact, LKH-3-final tour; with room, restarts run and the result is no worse."""
+    problem = synthetic.instance(n=120, m=300, seed=9, ratio=0.99, detour_share=0.3)
+    rushed = solve("cover-lkh-ls", problem, restarts=5, time_limit_s=1e-6)
+    assert_feasible(problem, rushed)
+    assert rushed.info["stopped_on_time"] and rushed.info["restarts_run"] == 0 and rushed.info["rounds"] == 1
+    calm = solve("cover-lkh-ls", problem, restarts=5, time_limit_s=None)
+    assert not calm.info["stopped_on_time"] and calm.info["restarts_run"] % 5 == 0 < calm.info["restarts_run"]  # 5 per exact-leg round
+    assert calm.objective <= rushed.objective + 1e-9
+
+
 def test_scgtsp_uses_redundancy(clustered):
     """Choosing among a cluster's nodes (SC-GTSP) beats a random node per viewpoint (TSP)."""
     gtsp = np.mean([solve("rkga-scgtsp", clustered, seed=s).objective for s in range(3)])
@@ -138,6 +150,7 @@ def test_no_patch_seen_at_all_is_one_clear_error(flat):
     ("rkga-tsp", {"crossover_prob": 2.0}, "crossover_prob"),
     ("lkh", {"max_trials": 0}, "max_trials"),
     ("cover-lkh-ls", {"exact_rounds": 0}, "exact_rounds"),
+    ("cover-lkh-ls", {"time_limit_s": 0}, "time_limit_s"),
     ("lkh", {"costs": "cheap"}, "costs"),
 ])
 def test_bad_options_name_the_field(name, table, field):

@@ -29,13 +29,16 @@ SOLVERS = ["greedy", "lkh", "cover-lkh-ls", "rkga-sctsp", "rkga-scgtsp", "rkga-t
            "ga-scp+ga-tsp", "greedy-scp+gtsp"]
 
 
-def uav_problem(path: Path, seed: int, plugins, overrides: dict | None = None):
-    """(mission, stages, scene, candidates, visibility, ctx) for the mission with ``seed``."""
+def uav_problem(path: Path, seed: int, plugins, overrides: dict | None = None, requirement=None):
+    """(mission, stages, scene, candidates, visibility, ctx) for the mission with ``seed``
+    (``requirement``: a vcpp Requirement replacing the mission's)."""
     from vcpp import pipeline
     from vcpp.model.mission import load_mission
     from vcpp.stages import SamplingProblem, visibility_matrix
 
     mission = dataclasses.replace(load_mission(path), seed=seed)
+    if requirement is not None:
+        mission = dataclasses.replace(mission, requirement=requirement)
     stages = pipeline.build_stages(mission, plugins)
     for kind, options in (overrides or {}).items():
         stages[kind] = type(stages[kind])(dataclasses.replace(stages[kind].options, **options))
@@ -128,40 +131,54 @@ def vs_lkh(plugins, solvers, log, missions=VS_LKH_MISSIONS) -> list[dict]:
     """Every sequencing solver on missions 30-32 (their own seeds and candidates): its final tour's
     exact travel against LKH-3's on the same nodes and exact legs; and the routed mission."""
     import tomllib
-    from vcpp.options import parse_options
-    from vcpp.pipeline import resolve_uses
-    from vcpp.stages import CoverProblem, StageContext
 
     rows = []
     for name in missions:
         path = ROOT / "missions" / name
         table = tomllib.loads(path.read_text())
         mission, stages, scene, cands, vis, _ = uav_problem(path, table.get("seed", 0), plugins)
-        own = dict(table["solver"])
-        own_name = own.pop("name")
-        for solver in solvers:
-            cls = plugins.solvers.get(solver)
-            opts = own if solver == own_name else {k: v for k, v in VS_LKH_GA.items() if k in cls.Options.__dataclass_fields__}
-            solver_stage = cls(parse_options(cls.Options, opts, solver))
-            ctx = StageContext(mission_dir=mission.directory, rng=np.random.default_rng(mission.seed),
-                               stages=resolve_uses({solver: solver_stage}, plugins.registries))
-            travel = stages["platform"].travel_model(scene, cands, ctx)
-            problem = CoverProblem(visibility=vis, requirement=mission.requirement, candidates=cands, travel=travel)
-            start, cpu = time.perf_counter(), time.process_time()
-            sel = solver_stage.solve(problem, ctx)
-            solve_s, cpu_s = time.perf_counter() - start, time.process_time() - cpu
-            ref = lkh_reference_s(travel, sel.nodes)
-            route = stages["platform"].route(scene, cands, sel, travel, ctx)
-            row = {"mission": path.stem, "solver": solver, "options": opts, "viewpoints": len(sel.chosen),
-                   "travel_s": sel.info["travel_s"], "lkh_reference_travel_s": ref,
-                   "excess_over_lkh_pct": 100.0 * (sel.info["travel_s"] - ref) / ref if ref > 0 else 0.0,
-                   "own_tour_travel_s": sel.info.get("own_tour_travel_s"), "final_tour": sel.info.get("final_tour"),
-                   "mission_s": route.total_s, "sorties": len(route.extras.get("sorties", ())) if route.extras else 1,
-                   "solve_s": solve_s, "solve_cpu_s": cpu_s, "load_1min": __import__("os").getloadavg()[0]}
-            rows.append(row)
-            log.write(json.dumps(row) + "\n")
-            log.flush()
-            print(json.dumps(row), file=sys.stderr, flush=True)
+        rows += vs_lkh_case(plugins, solvers, log, path.stem, mission, stages, scene, cands, vis, dict(table["solver"]))
+    return rows
+
+
+def vs_lkh_case(plugins, solvers, log, label, mission, stages, scene, cands, vis, own: dict,
+                extra: dict | None = None) -> list[dict]:
+    """Every solver of ``solvers`` on one instance (``own``: the mission's [solver] table, used
+    for that solver; the others get VS_LKH_GA where they take it, plus ``extra``)."""
+    from vcpp.options import parse_options
+    from vcpp.pipeline import resolve_uses
+    from vcpp.stages import CoverProblem, StageContext
+
+    rows = []
+    own = dict(own)
+    own_name = own.pop("name", None)
+    for solver in solvers:
+        solver, _, given = solver.partition(":")  # "cover-lkh-ls:time_limit_s=1e9"
+        cls = plugins.solvers.get(solver)
+        fields = cls.Options.__dataclass_fields__
+        opts = own if solver == own_name else {k: v for k, v in {**VS_LKH_GA, **(extra or {})}.items() if k in fields}
+        opts = {**opts, **{k: float(v) for k, _, v in (i.partition("=") for i in filter(None, given.split(",")))}}
+        solver_stage = cls(parse_options(cls.Options, opts, solver))
+        ctx = StageContext(mission_dir=mission.directory, rng=np.random.default_rng(mission.seed),
+                           stages=resolve_uses({solver: solver_stage}, plugins.registries))
+        travel = stages["platform"].travel_model(scene, cands, ctx)
+        problem = CoverProblem(visibility=vis, requirement=mission.requirement, candidates=cands, travel=travel)
+        start, cpu = time.perf_counter(), time.process_time()
+        sel = solver_stage.solve(problem, ctx)
+        solve_s, cpu_s = time.perf_counter() - start, time.process_time() - cpu
+        ref = lkh_reference_s(travel, sel.nodes)
+        route = stages["platform"].route(scene, cands, sel, travel, ctx)
+        row = {"mission": label, "solver": solver + (f":{given}" if given else ""), "candidates": len(cands), "patches": vis.shape[1],
+               "options": opts, "viewpoints": len(sel.chosen), "stopped_on_time": sel.info.get("stopped_on_time"),
+               "travel_s": sel.info["travel_s"], "lkh_reference_travel_s": ref,
+               "excess_over_lkh_pct": 100.0 * (sel.info["travel_s"] - ref) / ref if ref > 0 else 0.0,
+               "own_tour_travel_s": sel.info.get("own_tour_travel_s"), "final_tour": sel.info.get("final_tour"),
+               "mission_s": route.total_s, "sorties": len(route.extras.get("sorties", ())) if route.extras else 1,
+               "solve_s": solve_s, "solve_cpu_s": cpu_s, "load_1min": __import__("os").getloadavg()[0]}
+        rows.append(row)
+        log.write(json.dumps(row) + "\n")
+        log.flush()
+        print(json.dumps(row), file=sys.stderr, flush=True)
     return rows
 
 
@@ -176,15 +193,26 @@ def vs_lkh_table(rows) -> str:
     return "\n".join(lines)
 
 
+def scene_1000(plugins):
+    """The 1,000-viewpoint scene of ``tour_1000``: mission 01's box, 1,800 patches, seed 1, its
+    first 1,000 candidates."""
+    mission, stages, scene, cands, vis, _ = uav_problem(MISSIONS[0], 1, plugins, {"patches": {"target_patches": 1800}})
+    keep = np.arange(min(1000, len(cands)))
+    return mission, stages, scene, cands.subset(keep), vis[keep]
+
+
+LARGE = {"mission": "30_helsinki_building_uav_missions.toml", "multiplicity": 3, "ratio": 0.95}
+"""A ~150-viewpoint set on a real OSM building (issue 15: three campus buildings, 159 viewpoints,
+180 s in cover-lkh-ls): mission 30's Helsinki building seen 3 times on 95 % of its surface."""
+
+
 def tour_1000(plugins) -> dict:
     """Time to plan a 1,000-viewpoint tour with LKH-3 on the multirotor's travel model."""
     from vcpp.stages import StageContext
     from vcpp_sequencing.costs import LazyCosts
     from vcpp_algorithms.lkh import tsp_order
 
-    mission, stages, scene, cands, vis, ctx = uav_problem(
-        MISSIONS[0], 1, plugins, {"patches": {"target_patches": 1800}})
-    cands = cands.subset(np.arange(min(1000, len(cands))))
+    mission, stages, scene, cands, vis = scene_1000(plugins)
     travel = stages["platform"].travel_model(scene, cands, StageContext(mission_dir=ROOT, rng=np.random.default_rng(0)))
     out = {"viewpoints": len(cands)}
     start = time.perf_counter()
@@ -224,6 +252,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--vs-lkh", type=Path, default=None, metavar="JSONL",
                     help="missions 30-32: every sequencing solver's final tour vs LKH-3 on its viewpoints (runs to JSONL)")
     ap.add_argument("--vs-lkh-missions", nargs="*", default=VS_LKH_MISSIONS, help="mission files for --vs-lkh")
+    ap.add_argument("--vs-lkh-1000", type=Path, default=None, metavar="JSONL",
+                    help="as --vs-lkh on the 1,000-viewpoint scene of --tour-1000 (appends)")
+    ap.add_argument("--large", type=Path, default=None, metavar="JSONL",
+                    help="cover-lkh-ls (and --solvers) on LARGE, ~150 viewpoints, vs LKH-3 (appends)")
     ap.add_argument("--table", type=Path, default=None, metavar="JSONL", help="only print the --vs-lkh table of a JSONL")
     args = ap.parse_args(argv)
     if args.table:
@@ -234,6 +266,20 @@ def main(argv: list[str] | None = None) -> int:
         solvers = args.solvers if args.solvers != SOLVERS else SEQUENCING
         with args.vs_lkh.open("a") as log:  # appends: one file may collect several missions' runs
             print(vs_lkh_table(vs_lkh(plugins, solvers, log, args.vs_lkh_missions)))
+        return 0
+    if args.vs_lkh_1000 or args.large:
+        from vcpp.model.requirement import Requirement
+
+        if args.large:
+            path = ROOT / "missions" / LARGE["mission"]
+            req = Requirement(multiplicity=LARGE["multiplicity"], ratio=LARGE["ratio"])
+            mission, stages, scene, cands, vis, _ = uav_problem(path, 30, plugins, requirement=req)
+            label, solvers, out = f"{path.stem} gamma {req.multiplicity}", args.solvers if args.solvers != SOLVERS else ["cover-lkh-ls"], args.large
+        else:
+            mission, stages, scene, cands, vis = scene_1000(plugins)
+            label, solvers, out = "scene_1000", args.solvers if args.solvers != SOLVERS else SEQUENCING, args.vs_lkh_1000
+        with out.open("a") as log:
+            print(vs_lkh_table(vs_lkh_case(plugins, solvers, log, label, mission, stages, scene, cands, vis, {})))
         return 0
     if args.tour_1000:
         print(json.dumps(tour_1000(plugins), indent=1))

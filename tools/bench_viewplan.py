@@ -441,7 +441,8 @@ def optimum_table(results) -> str:
         head = ["cell", "sampler (runs)", "proved optimal / bound only / no bound", "b mean",
                 "best vcpp n", "**best excess %**", *[f"{s}: n / excess % / s (median)" for s in solvers]]
         lines += [f"\n#### {table}: excess over the proven optimum or best bound "
-                  f"({len({r['seed'] for r in rows})} seeds: {sorted({r['seed'] for r in rows})})\n",
+                  f"({len({r['seed'] for r in rows})} seeds: {sorted({r['seed'] for r in rows})}; "
+                  f"{' / '.join(str(p) for p in sorted({r['patches'] for r in rows}))} patches)\n",
                   "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
         for cell in dict.fromkeys(r["cell"] for r in rows):
             for sampler in dict.fromkeys(r["sampler"] for r in rows if r["cell"] == cell):
@@ -490,6 +491,24 @@ def optimum_footer(results, target_pct: float = 3.0) -> list[str]:
     out.append(f"Best cover's mean excess <= {target_pct:g} %: {ok} of {ok + len(bad) + len(none)} cell x sampler rows; "
                f"above: {'; '.join(bad) or 'none'}" + (f"; no bound in any run: {'; '.join(none)}" if none else "") + ".")
     return out
+
+
+OPTIMUM_BLOCK = "optimum-tables"
+"""BENCHMARKS.md block that ``--summarise FILE --optimum --into BENCHMARKS.md`` rewrites."""
+
+
+def write_block(path: Path, name: str, text: str) -> None:
+    """Replace what stands between ``<!-- name:begin ... -->`` and ``<!-- name:end -->`` in
+    ``path`` (both lines kept) with ``text``; refuses when the markers are missing."""
+    from vcpp.atomic import atomic_open
+
+    lines = path.read_text().splitlines(keepends=True)
+    begin = [i for i, line in enumerate(lines) if line.startswith(f"<!-- {name}:begin")]
+    end = [i for i, line in enumerate(lines) if line.startswith(f"<!-- {name}:end")]
+    if len(begin) != 1 or len(end) != 1 or end[0] < begin[0]:
+        raise SystemExit(f"{path}: needs one '<!-- {name}:begin' line and one '<!-- {name}:end -->' after it")
+    with atomic_open(path) as fh:
+        fh.write("".join(lines[:begin[0] + 1]) + text.strip("\n") + "\n" + "".join(lines[end[0]:]))
 
 
 def _run_optimum(run, solvers) -> dict:
@@ -554,6 +573,8 @@ def main(argv=None) -> int:
     ap.add_argument("--solvers", default=None, help="comma-separated solver labels to run (default: all)")
     ap.add_argument("--optimum", action="store_true",
                     help="summarise as excess over the proven optimum / best bound per cell")
+    ap.add_argument("--into", type=Path, default=None,
+                    help=f"with --optimum: write the tables into this file's {OPTIMUM_BLOCK} block (BENCHMARKS.md)")
     ap.add_argument("--interleave", action="store_true", help="every table's seed s before any seed s + 1")
     ap.add_argument("--decoder", action="store_true", help="only time RKGA generations (2,000 x 3,000 x 2,500)")
     args = ap.parse_args(argv)
@@ -581,6 +602,8 @@ def main(argv=None) -> int:
     print(text)
     if args.markdown:
         args.markdown.write_text(text)
+    if args.into:
+        write_block(args.into, OPTIMUM_BLOCK, text)
     return 0
 
 

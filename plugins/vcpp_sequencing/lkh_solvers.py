@@ -77,8 +77,8 @@ class CoverLkhLs(StageBase):
         perturb_share: Annotated[float, Interval(gt=0, le=1)] = 0.3
         """share of the viewpoints an iterated-local-search round drops before repairing"""
         time_limit_s: Annotated[float, Gt(0)] | None = 30.0
-        """wall seconds for the search (restarts, descent passes, exact-leg rounds); the covers,
-        their first tours and the final LKH-3 tour always run"""
+        """wall seconds for the search (restarts, descent passes, exact-leg rounds; none: no
+        limit); the covers, their first tours and the final LKH-3 tour always run"""
 
     def solve(self, problem: CoverProblem, ctx: StageContext) -> Selection:
         inst = build_instance(problem, self.name, self.options.costs)

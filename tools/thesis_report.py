@@ -238,21 +238,23 @@ def chapter4_runtime() -> list[str]:
 
 # -- chapter 5: Table 5.2 -----------------------------------------------------------------------------
 
+def _table_5_2_cells(runs: list[dict]):
+    """(thesis building / stand-in, gamma, thesis Alg. 4 n, the runs of that cell) in the thesis's order."""
+    t = thesis("Table 5.2", "connected viewpoints")
+    for block, name, counts in (("u-block", "Hamburg Hall", t[3:6]), ("l-block", "Nanyang House", t[6:9])):
+        for gamma, t_n in zip((2, 3, 4), counts):
+            yield f"{name} / {block}", gamma, t_n, [r for r in runs if r["cell"] == f"{block} gamma {gamma}"]
+
+
 def table_5_2() -> list[str]:
     """Connected viewpoints per gamma: thesis Alg. 4 on its two buildings, vcpp on its stand-ins."""
-    runs = [r for r in records("connected") if r.get("table") == "5.2"]
-    t = thesis("Table 5.2", "connected viewpoints")
-    thesis_rows = {"u-block": ("Hamburg Hall", t[3:6]), "l-block": ("Nanyang House", t[6:9])}
     body = []
-    for block, (name, counts) in thesis_rows.items():
-        for gamma, t_n in zip((2, 3, 4), counts):
-            g = [r for r in runs if r["cell"] == f"{block} gamma {gamma}"]
-            cg = _cell_mean(g, "dilation", "connected-greedy")[0]
-            best = min((_cell_mean(g, "dilation", s)[0] for s in ("connected-greedy", "connected-ilp")),
-                       key=lambda v: v if v == v else math.inf)
-            plain = _cell_mean(g, "dilation", "ilp")[0]
-            body.append([f"{name} / {block}", str(gamma), f"{t_n:g}", fmt(cg), fmt(best), fmt(plain),
-                         str(len({r['seed'] for r in g}))])
+    for label, gamma, t_n, g in _table_5_2_cells([r for r in records("connected") if r.get("table") == "5.2"]):
+        cg = _cell_mean(g, "dilation", "connected-greedy")[0]
+        best = min((_cell_mean(g, "dilation", s)[0] for s in ("connected-greedy", "connected-ilp")),
+                   key=lambda v: v if v == v else math.inf)
+        plain = _cell_mean(g, "dilation", "ilp")[0]
+        body.append([label, str(gamma), f"{t_n:g}", fmt(cg), fmt(best), fmt(plain), str(len({r['seed'] for r in g}))])
     return table(["thesis building / vcpp stand-in", "gamma", "thesis Alg. 4 n", "vcpp connected-greedy n",
                   "vcpp best connected n", "vcpp plain cover (ilp) n, not connected", "seeds"], body) + [
         "", "What differs: our own 3-storey U- and L-blocks of about the same footprint size, not the two "
@@ -264,19 +266,15 @@ def table_5_2() -> list[str]:
 def table_5_2_like() -> list[str]:
     """Table 5.2 with candidates in the whole range and the thesis's Alg. 4 as written (bench_table52.py)."""
     runs = records("connected_like")
-    t = thesis("Table 5.2", "connected viewpoints")
-    names = {"u-block": ("Hamburg Hall", t[3:6]), "l-block": ("Nanyang House", t[6:9])}
     body = []
-    for block, (name, counts) in names.items():
-        for gamma, t_n in zip((2, 3, 4), counts):
-            g = [r for r in runs if r["cell"] == f"{block} gamma {gamma}"]
-            cells = []
-            for solver in ("alg4", "connected-greedy", "connected-ilp", "ilp"):
-                got = [r["solvers"][solver] for r in g if solver in r["solvers"]]
-                met = sum(s["met"] for s in got)
-                cells.append(f"{fmt(mean([s['n'] for s in got]))} ({fmt(100 * mean([s['delta'] for s in got]))} %, "
-                             f"{met}/{len(got)} met)")
-            body.append([f"{name} / {block}", str(gamma), f"{t_n:g}", *cells])
+    for label, gamma, t_n, g in _table_5_2_cells(runs):
+        cells = []
+        for solver in ("alg4", "connected-greedy", "connected-ilp", "ilp"):
+            got = [r["solvers"][solver] for r in g if solver in r["solvers"]]
+            met = sum(s["met"] for s in got)
+            cells.append(f"{fmt(mean([s['n'] for s in got]))} ({fmt(100 * mean([s['delta'] for s in got]))} %, "
+                         f"{met}/{len(got)} met)")
+        body.append([label, str(gamma), f"{t_n:g}", *cells])
     depth = sorted({r["depth_max_m"] for r in runs})
     alg4 = [r["solvers"]["alg4"] for r in runs if "alg4" in r["solvers"]]
     stuck = [s for s in alg4 if not s["met"]]

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import subprocess
 import sys
 from pathlib import Path
 
@@ -88,6 +89,8 @@ def run(seeds: int, patches: int, ilp_s: float, log, done: frozenset) -> None:
     req = Requirement(multiplicity=1, ratio=0.99)
     rk = ("rkga", {"population": 200, "generations": 40, "stall_generations": 15})
     cells, instances = list(grid(patches)), {}
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
+                            cwd=Path(__file__).resolve().parent).stdout.strip() or None
     for seed in range(seeds):
         for cell, scene, pts, cam, specs in cells:
             for sname, spec in specs.items():
@@ -97,7 +100,8 @@ def run(seeds: int, patches: int, ilp_s: float, log, done: frozenset) -> None:
                 instances.setdefault(key, bv.stage("samplers", *spec))
                 solvers = {"greedy": ("greedy", {}), "rkga": rk, "ilp": ("ilp", {"time_limit_s": ilp_s})}
                 r = bv.run_cell(scene, pts, cam, req, instances[key], solvers, plat, seed)
-                r.update(cell=cell, sampler=sname, seed=seed, patches=len(pts), ilp_limit_s=ilp_s)
+                r.update(cell=cell, sampler=sname, seed=seed, patches=len(pts), ilp_limit_s=ilp_s,
+                         patcher=pts.info.get("method"), patch_fidelity=pts.info.get("fidelity"), commit=commit)
                 log.write(json.dumps(r) + "\n")
                 log.flush()
                 print(f"{cell} {sname} seed {seed}: " + " ".join(

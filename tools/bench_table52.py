@@ -64,7 +64,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--seeds", type=int, default=5, help="seeds per cell (default 5)")
     ap.add_argument("--depth-max-m", type=float, default=50.0, help="candidates up to this far from the target (default 50: the camera's range)")
-    ap.add_argument("--count", type=int, default=2900, help="candidates per instance (default 2900, thesis sec. 5.4: 2,858 / 2,949)")
+    ap.add_argument("--count", type=int, default=2900, help="candidates per instance (default 2900, thesis sec. 5.3.1: 2,858 / 2,949)")
     ap.add_argument("--ilp-time", type=float, default=30.0, help="time limit of ilp and connected-ilp per solve, s")
     ap.add_argument("--json", type=Path, default=Path("/tmp/bench_table52.jsonl"), help="raw records (JSON lines)")
     ap.add_argument("--resume", action="store_true", help="keep the runs already in --json, do the rest")

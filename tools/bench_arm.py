@@ -266,7 +266,7 @@ def interpolation(out: Path | None) -> str:
     from vcpp_arm.interpolation import worst_ratios
 
     platform, _, _, route = demo_route()
-    cycle, arm = route.extras["joint_trajectory"], platform._setup.arm
+    cycle, arm = route.joint_cycle.trajectory, platform._setup.arm
     rows, lines = [], ["| points | count | cubic: velocity / acceleration | quintic: velocity / acceleration |",
                        "|---|---|---|---|"]
     for rate in (20.0, 100.0, 1000.0):

@@ -314,7 +314,28 @@ def check_platform(cls: type, small: SmallProblem) -> Any:
         _fail("R4", cls, "route visits each chosen viewpoint once, with len(order)+1 legs")
     if route.travel_s < 0 or any(leg.duration_s < 0 for leg in route.legs):
         _fail("R5", cls, "durations are >= 0")
+    if route.joint_cycle is not None:
+        check_joint_cycle(cls, route)
     return platform
+
+
+def check_joint_cycle(cls: type, route) -> None:
+    """R8: a joint cycle has one configuration and scan per visit, scans in time order within
+    the cycle, and its samples start and end at home, one column per joint."""
+    traj = route.joint_cycle.trajectory
+    n, k = len(traj.joint_names), len(route.order)
+    if np.shape(traj.configurations) != (k, n) or np.shape(traj.home) != (n,):
+        _fail("R8.1", cls, f"joint_cycle: {k} configurations of {n} joints expected, got {np.shape(traj.configurations)}")
+    scans = np.asarray(traj.scan_times_s, float)
+    if np.any(np.diff(scans) < 0) or (k and (scans[0] < 0 or scans[-1] + traj.inspection_s > traj.duration_s + 1e-9)):
+        _fail("R8.2", cls, "joint_cycle: scan times must increase and lie within the cycle")
+    t, q, v, a = traj.sample(50.0)
+    if q.shape != (len(t), n) or v.shape != q.shape or a.shape != q.shape:
+        _fail("R8.3", cls, f"joint_cycle.sample: (m, {n}) positions, velocities, accelerations expected")
+    if abs(t[0]) > 1e-12 or abs(t[-1] - traj.duration_s) > 1e-9 or np.any(np.diff(t) <= 0):
+        _fail("R8.4", cls, "joint_cycle.sample: times increase from 0 to duration_s")
+    if not (np.allclose(q[0], traj.home, atol=1e-9) and np.allclose(q[-1], traj.home, atol=1e-6)):
+        _fail("R8.5", cls, "joint_cycle: the cycle starts and ends at home")
 
 
 def _check_realise(cls: type, platform, small: SmallProblem, kept: Viewpoints, ctx: StageContext) -> Viewpoints:

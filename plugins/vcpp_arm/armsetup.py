@@ -8,7 +8,7 @@ import numpy as np
 
 from vcpp.errors import StageError
 from vcpp.model.scene import Scene
-from vcpp.stages import StageContext
+from vcpp.stages import JointCycle, StageContext
 
 from .cellscene import base_pose, cell_from_scene, turntable_for
 from .collision import Cell, CollisionChecker
@@ -65,16 +65,19 @@ class ArmSetup:
             near |= np.linalg.norm(q - shoulder, axis=1) <= reach
         return ok & near
 
-    def extras(self, cycle) -> dict:
+    def joint_cycle(self, cycle) -> JointCycle:
+        """The timed cycle with the sensor poses it reaches and the cell, for the Route."""
         from .cellfile import describe_cell
 
-        return {"joint_trajectory": cycle, "joint_names": list(self.arm.joint_names),
-                "scan_times_s": cycle.scan_times_s.tolist(), "configurations": cycle.configurations.tolist(),
-                "home": self.home.tolist(), "cycle_s": cycle.duration_s, "cell": describe_cell(self),
-                # the sensor poses actually reached (a viewpoint may have been rolled about its axis)
-                "scan_poses": [self.sensor_world(q).tolist() for q in cycle.configurations],
-                "motions": dict(self.planner.stats), "collision_queries": self.checker.queries,
-                "ik": "analytic" if self.ik.analytic else "numeric"}
+        return JointCycle(trajectory=cycle, scan_poses=np.array([self.sensor_world(q) for q in cycle.configurations]).reshape(-1, 4, 4),
+                          cell_json=describe_cell(self))
+
+    def platform_section(self, cycle) -> dict:
+        """What plan.json's platform section records about the cycle and how it was found."""
+        return {"cycle_s": cycle.duration_s, "joint_names": list(self.arm.joint_names), "home": self.home.tolist(),
+                "configurations": cycle.configurations.tolist(), "scan_times_s": cycle.scan_times_s.tolist(),
+                "ik": "analytic" if self.ik.analytic else "numeric", "motions": dict(self.planner.stats),
+                "collision_queries": self.checker.queries}
 
 
 def build_setup(scene: Scene, o, ctx: StageContext | None) -> ArmSetup:

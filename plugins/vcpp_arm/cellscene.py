@@ -9,28 +9,18 @@ from vcpp.model.scene import Scene
 from .collision import Cell
 from .robot import Turntable, homogeneous, rot_z
 
-CELL_INFO = "arm_cell"
-"""Key of ``Scene.info`` where the `arm-cell` target describes its table (world frame)."""
-
-
 def base_pose(xyz_m: tuple[float, float, float], yaw_deg: float) -> np.ndarray:
     """(4, 4) robot base in the world."""
     return homogeneous(rot_z(np.deg2rad(yaw_deg)), np.asarray(xyz_m, float))
 
 
-def table_of(scene: Scene) -> dict | None:
-    """The table (centre_xy_m, radius_m, height_m in the world) when the scene describes one."""
-    info = scene.info.get(CELL_INFO) if scene.info else None
-    return dict(info) if info else None
-
-
 def cell_from_scene(scene: Scene, world_base: np.ndarray, sensor_box_m: tuple[float, float, float],
                     sensor_box_center_m: tuple[float, float, float] | None = None) -> Cell:
-    """Part = all targets; table = the described cylinder (else every obstacle as a hull)."""
+    """Part = all targets; table = the scene's round table (else every obstacle as a hull)."""
     to_base = np.linalg.inv(world_base)
     part = scene.target.copy()
     part.apply_transform(to_base)
-    table = table_of(scene)
+    table = scene.table
     obstacles = []
     for name, mesh in zip(_names(scene), scene.obstacles):
         if table is not None and name == "table":
@@ -42,9 +32,9 @@ def cell_from_scene(scene: Scene, world_base: np.ndarray, sensor_box_m: tuple[fl
     if table is None:
         return Cell(part=part, obstacles=tuple(obstacles), ground_z_m=ground, sensor_box_m=sensor_box_m,
                     sensor_box_center_m=sensor_box_center_m)
-    centre = (to_base @ np.array([*table["center_xy_m"], 0.0, 1.0]))[:2]
+    centre = (to_base @ np.array([*table.center_xy_m, 0.0, 1.0]))[:2]
     return Cell(part=part, table_center_xy_m=(float(centre[0]), float(centre[1])),
-                table_radius_m=float(table["radius_m"]), table_height_m=float(table["height_m"]) - world_base[2, 3],
+                table_radius_m=table.radius_m, table_height_m=table.height_m - world_base[2, 3],
                 obstacles=tuple(obstacles), ground_z_m=ground, sensor_box_m=sensor_box_m,
                     sensor_box_center_m=sensor_box_center_m)
 

@@ -44,7 +44,7 @@ class ArmTrajectoryExporter(StageBase):
 
     def export(self, problem: ExportProblem, ctx: StageContext) -> list[Path]:
         plan, out_dir = problem.plan, problem.out_dir
-        if plan.route.extras.get("joint_trajectory") is None:
+        if plan.route.joint_cycle is None:
             raise UnsafePlanError("arm-trajectory: the plan has no joint trajectory (use platform 'arm')")
         return write_trajectory_files(plan.route, out_dir, self.options.rate_hz, self.options.ros_rate_hz,
                                       covered_ratio=plan.coverage.covered_ratio)
@@ -53,11 +53,11 @@ class ArmTrajectoryExporter(StageBase):
 def write_trajectory_files(route, out_dir: Path, rate_hz: float, ros_rate_hz: float,
                            covered_ratio: float | None = None) -> list[Path]:
     """The four trajectory files plus arm_cell.json and the URDF copy, for an arm Route."""
-    cycle = route.extras["joint_trajectory"]
+    cycle = route.joint_cycle.trajectory
     t, q, v, a = cycle.sample(rate_hz, knots=True)
     ros = cycle.sample(ros_rate_hz, knots=True, stamp_ns=True)
     names = list(cycle.joint_names)
-    cell = route.extras["cell"]
+    cell = route.joint_cycle.cell_json
     lower, upper = np.array(cell["lower_rad"]), np.array(cell["upper_rad"])
     checks = {"points": worst_ratios(t, q, v, a, lower, upper, cycle.limits),
               "ros_points": worst_ratios(*ros, lower, upper, cycle.limits, stamp_s=ROS_STAMP_S)}
@@ -70,7 +70,7 @@ def write_trajectory_files(route, out_dir: Path, rate_hz: float, ros_rate_hz: fl
         _write(out_dir / TRAJECTORY_YAML, ros_yaml(names, *ros)),
         _write(out_dir / TRIGGERS_CSV, _triggers(route.order, cycle)),
     ]
-    return files + write_cell(route.extras["cell"], out_dir)
+    return files + write_cell(dict(cell), out_dir)
 
 
 ROS_STAMP_S = 0.5e-9
@@ -103,15 +103,16 @@ def ros_yaml(names: list[str], t: np.ndarray, q: np.ndarray, v: np.ndarray, a: n
 
 
 def _document(route, cycle, rate_hz, t, q, v, a, covered_ratio) -> dict:
+    section = route.platform_json or {}  # plan.json's platform section: how the cycle was found
     return {"joint_names": list(cycle.joint_names), "rate_hz": rate_hz, "cycle_s": cycle.duration_s,
             "travel_s": route.travel_s, "inspection_s": route.inspection_s,
             "n_viewpoints": int(len(route.order)), "covered_ratio": covered_ratio,
             "scan_times_s": cycle.scan_times_s.tolist(), "dwell_s": cycle.inspection_s,
             "configurations": cycle.configurations.tolist(), "home": cycle.home.tolist(),
-            "scan_poses": route.extras.get("scan_poses"), "scan_roll_deg": route.extras.get("scan_roll_deg"),
+            "scan_poses": route.joint_cycle.scan_poses.tolist(), "scan_roll_deg": section.get("scan_roll_deg"),
             "candidates": np.asarray(route.order).tolist(),
             "time_s": t.tolist(), "positions": q.tolist(), "velocities": v.tolist(), "accelerations": a.tolist(),
-            "motions": route.extras.get("motions", {}), "ik": route.extras.get("ik")}
+            "motions": section.get("motions", {}), "ik": section.get("ik")}
 
 
 def _csv(names, t, q, v, a) -> str:

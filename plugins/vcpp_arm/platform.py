@@ -27,7 +27,7 @@ def is_empty_or_xyz(values: tuple) -> bool:
 
 class ArmPlatform(StageBase):
     """IK + collision filter, configuration clusters, lazy motion-planned travel times, and the
-    ruckig-timed cycle home -> viewpoints -> home (Route.extras["joint_trajectory"])."""
+    ruckig-timed cycle home -> viewpoints -> home (``Route.joint_cycle``)."""
 
     name: ClassVar[str] = "arm"
     # the shared conformance scene is a 12 x 16 x 9 m building around the origin: stand beside it
@@ -169,20 +169,19 @@ class ArmPlatform(StageBase):
         except RuntimeError as exc:
             raise StageError(f"arm: {exc}") from None
         legs = tuple(self._legs(setup, cycle))
-        extras = setup.extras(cycle)
+        joint_cycle = setup.joint_cycle(cycle)
+        section = setup.platform_section(cycle)
         # roll of the reached pose about the route's candidate (0 for realised candidates), and
         # the roll realise() applied to the sampled viewpoint before that
-        extras["scan_roll_deg"] = [_roll_deg(np.asarray(p)[:3, :3], candidates.rotations[c])
-                                   for p, c in zip(extras["scan_poses"], order)]
-        extras["sampled_roll_deg"] = [_wrap_deg(r + np.degrees(self._applied.get(
+        section["scan_roll_deg"] = [_roll_deg(p[:3, :3], candidates.rotations[c])
+                                    for p, c in zip(joint_cycle.scan_poses, order)]
+        section["sampled_roll_deg"] = [_wrap_deg(r + np.degrees(self._applied.get(
             _key(candidates.positions_m[c], candidates.rotations[c]), 0.0)))
-            for r, c in zip(extras["scan_roll_deg"], order)]
-        section = {key: extras[key] for key in (
-            "cycle_s", "joint_names", "home", "configurations", "scan_times_s", "scan_roll_deg",
-            "sampled_roll_deg", "ik", "motions", "collision_queries")}
+            for r, c in zip(section["scan_roll_deg"], order)]
+        section = {key: section[key] for key in SECTION_KEYS}
         return Route(order=order, legs=legs, home_m=setup.sensor_world(setup.home)[:3, 3],
                      travel_s=float(sum(cycle.leg_durations_s)), inspection_s=cycle.inspection_s * len(order),
-                     nodes=nodes, platform_json=section, extras=extras)
+                     nodes=nodes, platform_json=section, joint_cycle=joint_cycle)
 
     # -- helpers ----------------------------------------------------------------------------
     def setup(self, scene: Scene, ctx: StageContext | None) -> ArmSetup:
@@ -221,6 +220,11 @@ class ArmPlatform(StageBase):
             pts = np.array([setup.sensor_world(q)[:3, 3] for q in qs])
             legs.append(Leg(points_m=pts, duration_s=float(duration)))
         return legs
+
+
+SECTION_KEYS = ("cycle_s", "joint_names", "home", "configurations", "scan_times_s", "scan_roll_deg",
+                "sampled_roll_deg", "ik", "motions", "collision_queries")
+"""plan.json's platform section of an arm plan, in its order."""
 
 
 def _key(position_m: np.ndarray, rotation: np.ndarray) -> bytes:

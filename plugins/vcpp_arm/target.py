@@ -8,11 +8,11 @@ import numpy as np
 import trimesh
 
 from vcpp.errors import InputFileError
-from vcpp.model.scene import Scene
+from vcpp.model.scene import ImportSummary, RoundTable, Scene
 from vcpp.options import Annotated, Gt, Options
 from vcpp.stages import StageBase, StageContext
 
-from .cellscene import CELL_INFO, table_mesh
+from .cellscene import table_mesh
 
 
 class ArmCellTarget(StageBase):
@@ -51,11 +51,13 @@ class ArmCellTarget(StageBase):
         centre = (lo + hi) / 2.0
         part.apply_translation([o.table_xy_m[0] - centre[0], o.table_xy_m[1] - centre[1], o.table_height_m - lo[2]])
         table = table_mesh(o.table_xy_m, o.table_radius_m, o.table_height_m)
-        info = {CELL_INFO: {"center_xy_m": list(o.table_xy_m), "radius_m": o.table_radius_m,
-                            "height_m": o.table_height_m},
-                "part_size_m": (hi - lo).tolist(), "part_faces": int(len(part.faces))}
+        size = hi - lo
+        line = (f"arm cell: part {size[0]:.3f} x {size[1]:.3f} x {size[2]:.3f} m ({len(part.faces)} faces) on a "
+                f"round table of radius {o.table_radius_m:g} m, top {o.table_height_m:g} m above the floor")
         return Scene(targets=(part,), obstacles=(table,), ground_z_m=0.0 if o.ground else None,
-                     target_names=("part",), obstacle_names=("table",), info=info)
+                     target_names=("part",), obstacle_names=("table",), summary=ImportSummary(lines=(line,)),
+                     table=RoundTable(center_xy_m=(float(o.table_xy_m[0]), float(o.table_xy_m[1])),
+                                      radius_m=float(o.table_radius_m), height_m=float(o.table_height_m)))
 
     def _part(self, ctx: StageContext) -> trimesh.Trimesh:
         o = self.options

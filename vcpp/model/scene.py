@@ -40,12 +40,23 @@ class ImportSummary:
     footprints_geojson: Mapping[str, Any] | None = None
 
 
+@dataclass(frozen=True, kw_only=True)
+class RoundTable:
+    """A round table the target stands on, in the scene frame (its mesh is also an obstacle):
+    an arm cell's turntable turns about its centre."""
+
+    center_xy_m: tuple[float, float]
+    radius_m: float
+    height_m: float
+
+
 @dataclass(frozen=True, kw_only=True, eq=False)
 class Scene:
     """Meshes in the local ENU frame (metres). ``targets`` must be seen; all parts occlude.
 
     ``ground_z_m`` is the height of a ground plane (None: no ground). ``summary`` is the target
-    adapter's import summary; ``info`` holds other data a target hands its own plugin's stages.
+    adapter's import summary; ``table`` the table the target stands on, when the target adapter
+    knows it (an arm cell); ``info`` holds other data a target hands its own plugin's stages.
     """
 
     targets: tuple[trimesh.Trimesh, ...]
@@ -55,6 +66,7 @@ class Scene:
     target_names: tuple[str, ...] = ()
     obstacle_names: tuple[str, ...] = ()
     summary: ImportSummary = field(default_factory=ImportSummary)
+    table: RoundTable | None = None
     info: Mapping[str, Any] = field(default_factory=dict)
 
     @cached_property

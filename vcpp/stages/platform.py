@@ -11,6 +11,7 @@ from vcpp.model.scene import Scene
 from vcpp.model.viewpoints import Viewpoints
 from vcpp.options import Options
 from vcpp.stages.base import StageContext
+from vcpp.stages.joints import JointCycle
 from vcpp.stages.protocol import capability, optional
 from vcpp.stages.solver import Selection
 from vcpp.stages.travel import TravelModel
@@ -32,8 +33,9 @@ class Leg:
 class Route:
     """The visit: ``order`` indexes the candidates in visiting order; ``legs`` has len(order)+1
     moves (home -> first, ..., last -> home). ``platform_json``, a JSON-ready dict, is written
-    into plan.json as its "platform" section. ``extras`` holds platform data for its own
-    plugin's exporters (e.g. joint trajectories, sorties)."""
+    into plan.json as its "platform" section. ``joint_cycle``: a joint-space platform's
+    timed cycle (an arm's), for its exporters and checkers. ``extras`` holds platform data
+    for its own plugin's exporters (sorties)."""
 
     order: np.ndarray
     legs: tuple[Leg, ...]
@@ -42,6 +44,7 @@ class Route:
     inspection_s: float
     nodes: np.ndarray | None = None
     platform_json: Mapping[str, Any] | None = None
+    joint_cycle: JointCycle | None = None
     extras: Mapping[str, Any] = field(default_factory=dict)
 
     @property

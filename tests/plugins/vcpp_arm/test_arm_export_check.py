@@ -123,7 +123,7 @@ def test_plain_20_hz_samples_would_break_the_acceleration_limit(plan_dir):
     from .conftest import _hermite
     from vcpp_arm.demo import demo_route
 
-    cycle = demo_route()[3].extras["joint_trajectory"]
+    cycle = demo_route()[3].joint_cycle.trajectory
     t, q, v, a = cycle.sample(20.0)
     _, _, acc = _hermite(t, q, v, None, np.arange(0.0, t[-1], 1e-3))
     assert (np.abs(acc) / cycle.limits.acceleration).max() > 1.01
@@ -167,7 +167,7 @@ def test_the_limit_check_refuses_points_that_skip_the_switches(cell_arm, limits)
     from vcpp_arm.interpolation import worst_ratios
     from vcpp_arm.demo import demo_route
 
-    cycle = demo_route()[3].extras["joint_trajectory"]
+    cycle = demo_route()[3].joint_cycle.trajectory
     t, q, v, a = cycle.sample(20.0)
     ratios = worst_ratios(t, q, v, a, cell_arm.lower_rad, cell_arm.upper_rad, cycle.limits)
     assert not ratios["cubic"]["held"] and ratios["cubic"]["acceleration"] > 1.01

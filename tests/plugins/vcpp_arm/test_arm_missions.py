@@ -24,7 +24,7 @@ def test_arm_mission_end_to_end(mission, dof, tmp_path, recheck_coverage):
     route, sel = plan.route, plan.selection
     travel_owner = np.asarray(route.nodes)
     assert sel.ordered and len(route.order) == len(travel_owner) >= 3
-    cycle = route.extras["joint_trajectory"]
+    cycle = route.joint_cycle.trajectory
     assert cycle.configurations.shape == (len(route.order), dof)
     assert route.total_s == pytest.approx(cycle.duration_s)
     write_outputs(plan, tmp_path, plugins)

@@ -24,7 +24,7 @@ def turning():
 
 def _scan_poses(platform, route):
     setup = platform._setup
-    cycle = route.extras["joint_trajectory"]
+    cycle = route.joint_cycle.trajectory
     return [setup.sensor_world(q) for q in cycle.configurations], cycle
 
 
@@ -41,8 +41,8 @@ def test_fixed_route_scans_exactly_at_the_viewpoints(fixed):
         ts = cycle.scan_times_s[k]
         q, v, _ = sample(list(cycle.segments), np.array([ts, ts + 0.5 * cycle.inspection_s]), cycle.home)
         assert np.allclose(q, cycle.configurations[k], atol=1e-9) and np.allclose(v, 0, atol=1e-9)
-    assert np.allclose(route.extras["scan_roll_deg"], 0.0, atol=1e-6)  # realised: no further roll
-    rolls = np.mod(np.round(route.extras["sampled_roll_deg"], 6), 180.0)
+    assert np.allclose(route.platform_json["scan_roll_deg"], 0.0, atol=1e-6)  # realised: no further roll
+    rolls = np.mod(np.round(route.platform_json["sampled_roll_deg"], 6), 180.0)
     assert np.all((rolls < 1e-6) | (rolls > 180 - 1e-6) | (np.mod(rolls, 30.0) < 1e-6))  # 30-deg steps
     assert route.travel_s == pytest.approx(sum(leg.duration_s for leg in route.legs))
     assert cycle.duration_s == pytest.approx(route.total_s)
@@ -62,7 +62,7 @@ def test_turntable_clusters_are_equal_sized_and_reproduce_the_view_in_the_part_f
             assert np.allclose(pose[:3, 2], cands.directions[cand], atol=1e-6)
             assert setup.checker.free(q)
     assert route.nodes is not None
-    owners = np.asarray(route.extras["joint_trajectory"].configurations)
+    owners = np.asarray(route.joint_cycle.trajectory.configurations)
     assert owners.shape == (len(route.order), 7)
 
 

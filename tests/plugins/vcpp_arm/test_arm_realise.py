@@ -65,9 +65,9 @@ def test_realising_again_keeps_poses_and_clusters(small):
 
 def test_pipeline_route_scans_at_the_realised_candidates(plugins):
     plan = run(load_mission(MISSION), plugins)
-    scans = np.array(plan.route.extras["scan_poses"])
+    scans = plan.route.joint_cycle.scan_poses
     chosen = plan.candidates.subset(plan.route.order)
     assert np.allclose(scans[:, :3, :3], chosen.rotations, atol=1e-6)
     assert np.allclose(scans[:, :3, 3], chosen.positions_m, atol=1e-6)
-    assert np.allclose(plan.route.extras["scan_roll_deg"], 0.0, atol=1e-6)
-    assert len(plan.route.extras["sampled_roll_deg"]) == len(plan.route.order)
+    assert np.allclose(plan.route.platform_json["scan_roll_deg"], 0.0, atol=1e-6)
+    assert len(plan.route.platform_json["sampled_roll_deg"]) == len(plan.route.order)

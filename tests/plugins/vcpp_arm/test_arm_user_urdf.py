@@ -16,11 +16,11 @@ def test_user_urdf_with_offset_wrist_plans_with_numeric_ik(tmp_path, monkeypatch
     monkeypatch.chdir(tmp_path)
     platform, scene, cands, route = demo_route({"urdf": "my_arm.urdf", "tool_rpy_deg": [0, -30, 0],
                                                 "home_deg": [0, 0, 0, 0, 30, 0], "ik_restarts": 8})
-    assert route.extras["ik"] == "numeric"
+    assert route.platform_json["ik"] == "numeric"
     assert len(cands) >= 2
     setup = platform._setup
     for k, cand in enumerate(route.order):
-        pose = setup.sensor_world(route.extras["joint_trajectory"].configurations[k])
+        pose = setup.sensor_world(route.joint_cycle.trajectory.configurations[k])
         assert np.allclose(pose[:3, 3], cands.positions_m[cand], atol=1e-6)
 
 

@@ -9,15 +9,18 @@ Here:
   nearest in the extract to the thesis's Fig. 4.8 sets; set 4 (85 x 100 x 180 m) has no building
   of that height in the extract, so it stays our podium-and-shaft stand-in of that bounding box;
 - "sampling" is the chapter 3 sampler as the thesis defines it: dilation shell, the plain
-  potential-field sum (``facing_only = false``) and 3 sample-and-solve rounds (sec. 3.2.4);
+  potential-field sum (``facing_only = false``) and 3 sample-and-solve rounds (sec. 3.2.4; "set to
+  three", sec. 3.3.1);
 - the thesis's text gives no list of the viewing angles its figures plot (only "beta is the
   maximum viewing angle"): we run 70, 80 and 90 degrees, the angles of its chapter 3 tables;
 - its text gives no coverage ratio for chapter 4: delta = 99 %, as in bench_viewplan's sweep;
 - RKGA 200 x 40 (stall 15) stands for the thesis's 2,000 x 240 (sec. 4.2.2; minutes per solve on
   two shared cores), and the 5 s ILP is vcpp's best method beside it.
 
-    python tools/bench_fig49.py --json tools/results/viewplan/fig_4_9_like.jsonl --seeds 3 --resume
-    python tools/bench_fig49.py --summarise tools/results/viewplan/fig_4_9_like.jsonl
+    python tools/bench_fig49.py --json tools/results/viewplan/fig_4_9_surface.jsonl --seeds 2 --resume
+    python tools/bench_fig49.py --summarise tools/results/viewplan/fig_4_9_surface.jsonl
+
+(`fig_4_9_like.jsonl` holds the same grid on the patches before commit 309e06c, issue 13.)
 """
 
 from __future__ import annotations
@@ -170,17 +173,18 @@ def per_angle_table(rows) -> list[str]:
 
 def fig_4_10_table(rows) -> list[str]:
     """Fig. 4.10: uncovered share of the patches (near-equal area) per (fod, angle) and sampler:
-    after the RKGA cover (delta 99 % asked) and by every candidate together (not seeable at all)."""
-    lines = ["| fod m | beta deg | mo: after cover / unseeable % | sampling: after cover / unseeable % "
-             "| off: after cover / unseeable % |", "|---|---|---|---|---|"]
+    after the RKGA cover (the thesis's solver) and the ILP cover (vcpp's best; delta 99 % asked
+    of both), and by every candidate together (not seeable at all)."""
+    lines = ["| fod m | beta deg | mo: after rkga / ilp cover / unseeable % | sampling: after rkga / ilp / unseeable % "
+             "| off: after rkga / ilp / unseeable % |", "|---|---|---|---|---|"]
     for depth in DEPTHS_M:
         for angle in ANGLES_DEG:
             f = (lambda r, d=depth, a=angle: r["cell"].split("|")[1:3] == [str(d), str(a)])
             cells = []
             for s in ("medial", "sampling", "offset"):
                 g = [r for r in rows if f(r) and r["sampler"] == s]
-                cells.append(f"{100 * (1 - _mean([r['solvers']['rkga']['delta'] for r in g])):.2f} / "
-                             f"{100 * (1 - _mean([r['seeable'] for r in g])):.2f}")
+                left = [100 * (1 - _mean([r["solvers"][k]["delta"] for r in g])) for k in ("rkga", "ilp")]
+                cells.append(f"{left[0]:.2f} / {left[1]:.2f} / {100 * (1 - _mean([r['seeable'] for r in g])):.2f}")
             if any(f(r) for r in rows):
                 lines.append(f"| {depth} | {angle} | " + " | ".join(cells) + " |")
     return lines

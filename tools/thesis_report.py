@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import re
 import sys
 import tomllib
 from pathlib import Path
@@ -54,12 +55,31 @@ def thesis_values() -> list[dict]:
     return tomllib.loads((TOOLS / "thesis_values.toml").read_text())["entry"]
 
 
-def thesis(ref: str, what_starts: str) -> list[float]:
-    """The values of the one thesis_values.toml entry with this ref whose `what` starts so."""
-    hits = [e["values"] for e in thesis_values() if e["ref"] == ref and e["what"].startswith(what_starts)]
+QUOTE_NUMBER = re.compile(r"(?<![\d.,])(\d+(?:\.\d+)?)(?![\d])")
+
+
+class Quoted(float):
+    """A thesis value that formats (`:g`, `:.1f`, ...) as the thesis writes it: 0.90 stays 0.90, 54.0 stays 54.0."""
+
+    text: str
+
+    def __new__(cls, value: float, text: str) -> "Quoted":
+        obj = super().__new__(cls, value)
+        obj.text = text
+        return obj
+
+    def __format__(self, spec: str) -> str:
+        return self.text
+
+
+def thesis(ref: str, what_starts: str) -> list[Quoted]:
+    """The values of the one thesis_values.toml entry with this ref whose `what` starts so, each
+    carrying its text in the entry's quote."""
+    hits = [e for e in thesis_values() if e["ref"] == ref and e["what"].startswith(what_starts)]
     if len(hits) != 1:
         raise LookupError(f"thesis_values.toml: {len(hits)} entries for {ref!r} / {what_starts!r}")
-    return hits[0]
+    tokens = QUOTE_NUMBER.findall(hits[0]["quote"])
+    return [Quoted(v, next((t for t in tokens if float(t) == float(v)), f"{v:g}")) for v in hits[0]["values"]]
 
 
 def run_key(run: dict) -> tuple:
@@ -281,9 +301,9 @@ def fig_4_9_and_4_10() -> list[str]:
     lines += ["", "Fig. 4.9 at every viewing range and angle run (mean n_res over the four sets, both candidate "
               "counts and the seeds; the thesis plots these per set and gives no numbers):", ""]
     lines += fig.per_angle_table(rows)
-    lines += ["", "Fig. 4.10, uncovered share of the patches (%), after the RKGA cover / not seen by any "
-              "candidate (the thesis plots these and states medial \"consistently achieves less uncovered "
-              "areas\"; it gives no numbers):", ""]
+    lines += ["", "Fig. 4.10, uncovered share of the patches (%), after the RKGA cover (the thesis's solver) / "
+              "the ILP cover (vcpp's best) / not seen by any candidate (the thesis plots these and states medial "
+              "\"consistently achieves less uncovered areas\"; it gives no numbers):", ""]
     lines += fig.fig_4_10_table(rows)
     lines += ["", fig_4_9_reading(rows)]
     lines += ["", "What differs: sets 1-3 are real Helsinki blocks of the Fig. 4.8 bounding boxes, set 4 our "
@@ -652,7 +672,7 @@ def arm_table(ref: str, what: str, case: str, stand_in: str) -> list[str]:
         row = [label]
         for c, cell in enumerate(cells):
             t_val = values[9 * k + 3 * c] if fixed else values[6 * k + c]
-            row.append(f"{t_val:.2f}".rstrip("0").rstrip(".") + f" / {fmt(_arm_t(cell, key), 2)}")
+            row.append(f"{t_val:g} / {fmt(_arm_t(cell, key), 2)}")
         body.append(row)
     body.append(["vcpp best (solver)"] + [f"{fmt(b, 2)} ({how})" for b, how in map(_arm_best, cells)])
     body.append(["trials"] + [str(c["trials"]) if c else "not run" for c in cells])

@@ -14,7 +14,9 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import os
 import statistics
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -60,12 +62,20 @@ for speed, label in ((6.98, "HS"), (2.88, "LS")):
     for name, file, size, rot in CH8_OBJECTS:
         CASES[f"turntable-{name}-{label}"] = dict(file=file, size=size, rot=rot, table=(1.6, 0.35, 0.5), tt=speed,
                                                   ratio=0.995)
-# the thesis's tables in order (7.2, 7.3, 8.2-8.5 HS), then the LS variants
-ORDER = ["fixed-fandisk", "fixed-bunny"] + [f"turntable-{n[0]}-HS" for n in CH8_OBJECTS] + \
-        [f"turntable-{n[0]}-LS" for n in CH8_OBJECTS]
-FIXED_CLUSTER = 8       # full IK set on the fixed table: the 8 free joint vectors quickest from home
-IK_PER_ANGLE = 2        # on the turntable: 5 table angles x 2 joint vectors (<= 4,000 nodes at 400)
+for name, case in CASES.items():
+    case["object"] = name.rsplit("-", 1)[0] if case["tt"] else name
+# the thesis's tables in order (7.2, 7.3, 8.2-8.5), HS beside LS (they share one prepared object)
+ORDER = ["fixed-fandisk", "fixed-bunny"] + [f"turntable-{n[0]}-{sp}" for n in CH8_OBJECTS for sp in ("HS", "LS")]
+FIXED_CLUSTER = 8       # full IK set on the fixed table: joint vectors kept per viewpoint (quickest from home)
+IK_PER_ANGLE = 2        # on the turntable: joint vectors kept per table angle (5 angles per cluster)
+# caps measured by --cap-sweep (prepare() realises at the largest, so every cap is a prefix)
+SWEEP_FIXED = (1, 2, 4, 8, 16, 32)
+SWEEP_ANGLE = (1, 2, 4)
+CAP_RULE = ("the smallest cap at which the better solver's mean cycle time (rkga-scgtsp or cover-lkh-ls, "
+            "over the trials) is within 1 % of the least over all caps")
 
+COMMIT = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True,
+                        text=True).stdout.strip()
 CAMERA = Camera.from_fov(width_px=536, height_px=371, hfov_deg=30.0, vfov_deg=21.0, depth_min_m=0.4,
                          depth_max_m=1.0, max_incidence_rad=np.radians(75.0))          # thesis Table 7.1
 
@@ -75,8 +85,9 @@ def stage(plugins, kind, name, options):
     return cls(parse_options(cls.Options, options, f"{kind}.{name}"))
 
 
-def prepare(plugins, case: dict, sizes: list[int], patches_n: int, seed: int, pool_factor: float = 2.5) -> dict:
-    """Scene, patches, candidate pool and the shared travel model of one case."""
+def prepare(plugins, case: dict, sampled: int, patches_n: int, seed: int) -> dict:
+    """Scene, patches, the candidate pool realised by the arm (at the largest swept cap) of one
+    object; the speeds of a turntable object share it (see ``speed_platform``)."""
     timings = {}
     ctx = StageContext(mission_dir=ROOT, rng=np.random.default_rng(seed))
     t0 = time.perf_counter()
@@ -86,41 +97,62 @@ def prepare(plugins, case: dict, sizes: list[int], patches_n: int, seed: int, po
     scene = target.build(ctx)
     patches = stage(plugins, "patchers", "uniform", {"target_patches": patches_n}).patch(scene, ctx)
     platform_opts = {"tool_rpy_deg": [0.0, -30.0, 0.0], "inspection_s": 1.0,
-                     "cluster_size": FIXED_CLUSTER, "equal_clusters": False}
+                     "cluster_size": max(SWEEP_FIXED), "equal_clusters": False}
     if case["tt"]:
         platform_opts |= {"turntable": True, "turntable_speed_rad_s": case["tt"], "cluster_size": 5,
-                          "equal_clusters": True, "ik_per_angle": IK_PER_ANGLE}
+                          "equal_clusters": True, "ik_per_angle": max(SWEEP_ANGLE)}
     platform = stage(plugins, "platforms", "arm", platform_opts)
     timings["scene_s"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     problem = SamplingProblem(scene=scene, patches=patches, camera=CAMERA, requirement=Requirement(multiplicity=1, ratio=case["ratio"]),
                               admissible=lambda p: platform.admissible(scene, p))
-    pool = stage(plugins, "samplers", "dilation", {"count": int(pool_factor * max(sizes))}).sample(problem, ctx)
+    pool = stage(plugins, "samplers", "dilation", {"count": sampled}).sample(problem, ctx)
     timings["sample_s"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     realised = platform.realise(scene, pool, ctx)  # the valid views, rolled as the arm holds them
     timings["filter_s"] = time.perf_counter() - t0
     order = ctx.rng.permutation(len(realised))
     return dict(ctx=ctx, scene=scene, patches=patches, platform=platform, pool=realised, valid=order,
-                timings=timings, sampled=len(pool))
+                timings=timings, sampled=len(pool), platform_opts=platform_opts,
+                platforms={case["tt"]: platform}, cells={}, travel={})
 
 
-def one_ik_travel(platform, scene, cands, ctx):
-    """The travel model of the thesis's clusters, drawn from the full IK set: on the fixed table the
-    joint vector quickest from home, on the turntable the quickest at each table angle."""
+def speed_platform(plugins, prep: dict, speed: float | None):
+    """The object's platform at turntable ``speed``, holding the same configurations and
+    collision-free motions as the one that realised the pool: HS and LS differ only in the
+    turntable's limits (their clusters were chosen quickest-from-home at the first speed)."""
+    if speed in prep["platforms"]:
+        return prep["platforms"][speed]
+    base = next(iter(prep["platforms"].values()))
+    other = stage(plugins, "platforms", "arm", dict(prep["platform_opts"], turntable_speed_rad_s=speed))
+    setup = other.setup(prep["scene"], prep["ctx"])
+    other._clusters, other._applied = base._clusters, base._applied
+    setup.motion_cache = base._setup.motion_cache
+    prep["platforms"][speed] = other
+    return other
+
+
+def capped_travel(platform, scene, cands, ctx, cap: int, cache: dict | None = None):
+    """The travel model of the realised clusters cut to ``cap`` joint vectors per viewpoint (fixed
+    table; the quickest from home) or per table angle (turntable; rows of one angle are
+    consecutive, quickest from home first). ``cap`` 1 is the thesis's clusters: on the fixed table
+    one joint vector per viewpoint (sec. 7.4.1 handles no IK redundancy), on the turntable the
+    quickest at each of the 5 table angles. ``cache``: motions to reuse (default the platform's)."""
     from vcpp_arm.travel import ArmTravel
 
     setup = platform._setup
     keep = []
     for c in platform.clusters(scene, cands, ctx):
         if setup.arm.turntable is None:
-            keep.append(c[:1])
-        else:  # rows of one angle are consecutive, quickest from home first
-            first = np.r_[True, np.abs(np.diff(c[:, -1])) > 0]
-            keep.append(c[first])
+            keep.append(c[:cap])
+        else:
+            start = np.r_[True, np.abs(np.diff(c[:, -1])) > 0]
+            rank = np.arange(len(c)) - np.flatnonzero(start)[np.cumsum(start) - 1]
+            keep.append(c[rank < cap])
     owner = np.concatenate([np.full(len(c), i) for i, c in enumerate(keep)])
     return ArmTravel(np.vstack(keep), owner, setup.home, setup.limits, setup.planner,
-                     inspection_s=platform.options.inspection_s, cache=setup.motion_cache)
+                     inspection_s=platform.options.inspection_s,
+                     cache=setup.motion_cache if cache is None else cache)
 
 
 def reachable_ratio(vis, wanted: float) -> float:
@@ -129,60 +161,103 @@ def reachable_ratio(vis, wanted: float) -> float:
     return wanted if union >= wanted else float(np.floor(union * 1000.0) / 1000.0)
 
 
-def run_size(plugins, prep: dict, size: int, solvers: list[str], trials: int, ga: dict, seed: int,
-             requirement: Requirement, full_ik: list[str] = FULL_IK) -> dict:
-    """Every solver on the thesis's clusters (one IK solution per viewpoint / per table angle),
-    then the cluster-choosing solvers on the full IK set, all on the same candidates."""
-    scene, platform, ctx = prep["scene"], prep["platform"], prep["ctx"]
-    if len(prep["valid"]) < size:
-        raise SystemExit(f"only {len(prep['valid'])} valid candidates, {size} asked")
-    cands = prep["pool"].subset(np.sort(prep["valid"][:size]))
-    t0 = time.perf_counter()
-    vis = visibility_matrix(stage(plugins, "visibility_models", "pinhole", {}), scene, prep["patches"], CAMERA, cands, ctx)
-    vis_s = time.perf_counter() - t0
-    requirement = Requirement(multiplicity=1, ratio=reachable_ratio(vis, requirement.ratio))
-    t0 = time.perf_counter()
-    full = platform.travel_model(scene, cands, ctx)
-    one = one_ik_travel(platform, scene, cands, ctx)
-    travel_s = time.perf_counter() - t0
-    out = {"candidates": size, "nodes": int(len(one.node_candidate)), "nodes_full_ik": int(len(full.node_candidate)),
-           "visibility_s": vis_s, "travel_model_s": travel_s, "ratio": requirement.ratio, "trials": trials,
-           "ga": dict(ga), "solvers": {}, "solvers_full_ik": {}}
-    for key, travel, names in (("solvers", one, solvers), ("solvers_full_ik", full, full_ik)):
-        problem = CoverProblem(visibility=vis, requirement=requirement, candidates=cands, travel=travel)
-        for name in names:
-            out[key][name] = run_solver(plugins, name, problem, travel, trials, ga, seed)
-            r = out[key][name]
+def cell_inputs(plugins, prep: dict, size: int, wanted: float) -> dict:
+    """The ``size`` candidates, their visibility and requirement (shared by both speeds)."""
+    if size not in prep["cells"]:
+        if len(prep["valid"]) < size:
+            raise SystemExit(f"only {len(prep['valid'])} valid candidates, {size} asked")
+        cands = prep["pool"].subset(np.sort(prep["valid"][:size]))
+        t0 = time.perf_counter()
+        vis = visibility_matrix(stage(plugins, "visibility_models", "pinhole", {}), prep["scene"], prep["patches"],
+                                CAMERA, cands, prep["ctx"])
+        prep["cells"][size] = dict(cands=cands, vis=vis, visibility_s=time.perf_counter() - t0,
+                                   requirement=Requirement(multiplicity=1, ratio=reachable_ratio(vis, wanted)))
+    return prep["cells"][size]
+
+
+def cell_travel(plugins, prep: dict, case: dict, size: int, cap: int):
+    """(platform, one-IK travel, full-IK travel at ``cap``, seconds) of one case and size."""
+    key = (case["tt"], size)
+    if key not in prep["travel"]:
+        platform = speed_platform(plugins, prep, case["tt"])
+        cands = prep["cells"][size]["cands"]
+        t0 = time.perf_counter()
+        one = capped_travel(platform, prep["scene"], cands, prep["ctx"], 1)
+        full = capped_travel(platform, prep["scene"], cands, prep["ctx"], cap)
+        prep["travel"][key] = (platform, one, full, time.perf_counter() - t0)
+    return prep["travel"][key]
+
+
+def run_cell_trial(plugins, prep: dict, name: str, size: int, trial: int, args, ga: dict, caps: dict,
+                   entry: dict, save) -> None:
+    """Trial ``trial`` of every solver on one case and size (on the thesis's clusters, then the
+    cluster-choosing solvers on the full IK set), appended to ``entry``; ``save`` after each."""
+    case = CASES[name]
+    cap = caps["angle"] if case["tt"] else caps["fixed"]
+    cell = cell_inputs(plugins, prep, size, args.ratio or case["ratio"])
+    platform, one, full, travel_s = cell_travel(plugins, prep, case, size, cap)
+    solvers = args.solvers or (TURNING if case["tt"] else FIXED)
+    load0 = os.getloadavg()[0]
+    entry.update({"candidates": size, "nodes": int(len(one.node_candidate)),
+                  "nodes_full_ik": int(len(full.node_candidate)), "full_ik_cap": cap,
+                  "full_ik_cap_per": "table angle" if case["tt"] else "viewpoint",
+                  "visibility_s": cell["visibility_s"], "travel_model_s": travel_s,
+                  "ratio": cell["requirement"].ratio, "ga": dict(ga), "sampled": prep["sampled"],
+                  "valid": int(len(prep["valid"])), "timings": prep["timings"], "commit": COMMIT,
+                  "shared_with_other_speed": bool(case["tt"]) and "clusters, visibility and motions"})
+    entry.setdefault("solvers", {}), entry.setdefault("solvers_full_ik", {})
+    for key, travel, names in (("solvers", one, solvers), ("solvers_full_ik", full, args.full_ik)):
+        problem = CoverProblem(visibility=cell["vis"], requirement=cell["requirement"], candidates=cell["cands"],
+                               travel=travel)
+        for solver in names:
+            r = entry[key].setdefault(solver, {"T_all": [], "N_all": [], "solve_all": [], "seeds": []})
+            if r.get("missing") or len(r["T_all"]) > trial:
+                continue
+            if DEADLINE[0] and time.time() > DEADLINE[0]:
+                raise Deadline(f"--stop-at reached before {name} {size} {key} {solver} trial {trial}")
+            save(running=[name, size, key, solver, trial])
+            r.update(one_trial(plugins, solver, problem, travel, trial, ga, args.seed, r))
             tag = "full IK " if key == "solvers_full_ik" else ""
-            if "T_avg" in r:
-                print(f"    {tag}{name:20s} T={r['T_avg']:.2f}+-{r['T_std']:.2f} s N={r['N_avg']:.1f} "
-                      f"({r['solve_s']:.1f} s/trial)", flush=True)
+            if "T_avg" in r and not r.get("missing"):
+                print(f"    {tag}{solver:20s} T={r['T_all'][-1]:.2f} s N={r['N_all'][-1]} "
+                      f"({r['solve_all'][-1]:.1f} s)", flush=True)
             else:
-                print(f"    {tag}{name:20s} failed: {r.get('error')}", flush=True)
-    out["planned_pairs"] = int(one.planned_pairs + full.planned_pairs)
-    out["motions"] = dict(platform._setup.planner.stats)
-    return out
+                print(f"    {tag}{solver:20s} failed: {r.get('error')}", flush=True)
+            save(running=None)
+    done = [len(r["T_all"]) for k in ("solvers", "solvers_full_ik") for r in entry[k].values() if not r.get("missing")]
+    entry["trials"] = min(done) if done else 0
+    entry["planned_pairs"] = int(one.planned_pairs + full.planned_pairs)
+    entry["motions"] = dict(platform._setup.planner.stats)
+    entry.setdefault("load_all", []).append([load0, os.getloadavg()[0]])
+    save(running=None)
+
+
+def one_trial(plugins, name: str, problem: CoverProblem, travel, trial: int, ga: dict, seed: int, r: dict) -> dict:
+    """One more trial (seed ``seed * 1000 + trial``) of a solver, with the summary of all so far."""
+    if name not in plugins.solvers:
+        return {"missing": True, "error": "not installed"}
+    fields = {f.name for f in dataclasses.fields(plugins.solvers.get(name).Options)}
+    opts = {k: v for k, v in ga.items() if k in fields}  # GA settings for every solver that has them
+    solver = stage(plugins, "solvers", name, opts)
+    tctx = StageContext(mission_dir=ROOT, rng=np.random.default_rng(seed * 1000 + trial),
+                        stages=resolve_uses({name: solver}, plugins.registries))
+    t0 = time.perf_counter()
+    try:
+        sel = solver.solve(problem, tctx)
+    except StageError as exc:  # e.g. too few candidates for the coverage ratio
+        return {"missing": True, "error": str(exc)}
+    wall = time.perf_counter() - t0
+    cycles, counts, walls = r["T_all"] + [verify(problem, travel, sel)], r["N_all"] + [len(sel.chosen)], r["solve_all"] + [wall]
+    return summary(cycles, counts, walls) | {"solve_all": walls, "seeds": r["seeds"] + [seed * 1000 + trial]}
 
 
 def run_solver(plugins, name: str, problem: CoverProblem, travel, trials: int, ga: dict, seed: int) -> dict:
-    if name not in plugins.solvers:
-        return {"missing": True}
-    fields = {f.name for f in dataclasses.fields(plugins.solvers.get(name).Options)}
-    opts = {k: v for k, v in ga.items() if k in fields}  # GA settings for every solver that has them
-    cycles, counts, walls = [], [], []
+    r = {"T_all": [], "N_all": [], "solve_all": [], "seeds": []}
     for trial in range(trials):
-        solver = stage(plugins, "solvers", name, opts)
-        tctx = StageContext(mission_dir=ROOT, rng=np.random.default_rng(seed * 1000 + trial),
-                            stages=resolve_uses({name: solver}, plugins.registries))
-        t0 = time.perf_counter()
-        try:
-            sel = solver.solve(problem, tctx)
-        except StageError as exc:  # e.g. too few candidates for the coverage ratio
-            return {"missing": True, "error": str(exc)}
-        walls.append(time.perf_counter() - t0)
-        cycles.append(verify(problem, travel, sel))
-        counts.append(len(sel.chosen))
-    return summary(cycles, counts, walls)
+        r.update(one_trial(plugins, name, problem, travel, trial, ga, seed, r))
+        if r.get("missing"):
+            break
+    return r
 
 
 def verify(problem: CoverProblem, travel, sel) -> float:
@@ -333,36 +408,146 @@ def micro(repeats: int = 5) -> str:
     return "\n".join(lines)
 
 
-def run_case(plugins, name: str, args, ga: dict, results: dict) -> None:
-    """Every size of one case, the results file rewritten after each size (``--resume`` skips
-    the sizes it already holds with at least as many trials)."""
+def sweep_run(plugins, prep: dict, case: dict, cell: dict, cap: int, table: str, trials: int, ga: dict,
+              seed: int) -> dict:
+    """Every FULL_IK solver at one cap, each trial on a fresh travel model with no motions planned
+    yet, so its planning time is what a user's first plan costs (model + bound table + solve).
+    ``table``: "auto" (the travel model's own rule), "on" / "off" (all-pairs bound table forced)."""
+    import vcpp_arm.travel as arm_travel
+
+    platform = speed_platform(plugins, prep, case["tt"])
+    saved = arm_travel.FULL_BOUNDS_MAX_NODES
+    arm_travel.FULL_BOUNDS_MAX_NODES = {"auto": saved, "on": 10**9, "off": 0}[table]
+    row = {"cap": cap, "table": table, "solvers": {}}
+    try:
+        for name in FULL_IK:
+            r = {"T_all": [], "N_all": [], "solve_all": [], "seeds": [], "model_s": []}
+            for trial in range(trials):
+                t0 = time.perf_counter()
+                travel = capped_travel(platform, prep["scene"], cell["cands"], prep["ctx"], cap, cache={})
+                r["model_s"].append(time.perf_counter() - t0)
+                problem = CoverProblem(visibility=cell["vis"], requirement=cell["requirement"],
+                                       candidates=cell["cands"], travel=travel)
+                r.update(one_trial(plugins, name, problem, travel, trial, ga, seed, r))
+                if r.get("missing"):
+                    break
+                r["solve_all"][-1] += r["model_s"][-1]  # planning time = model + solve
+                r["solve_s"] = statistics.mean(r["solve_all"])
+                r.setdefault("planned_pairs", []).append(int(travel.planned_pairs))
+                print(f"    cap {cap:2d} table {table:4s} {name:14s} T={r['T_all'][-1]:.2f} s N={r['N_all'][-1]} "
+                      f"planning {r['solve_all'][-1]:.1f} s", flush=True)
+            row["solvers"][name] = r
+        row["nodes"] = int(len(travel.node_candidate))
+        row["bound_table"] = travel._bounds is not None
+        row["bound_table_mb"] = (row["nodes"] + 1) ** 2 * 8 / 1e6
+    finally:
+        arm_travel.FULL_BOUNDS_MAX_NODES = saved
+    return row
+
+
+def choose_cap(rows: list[dict]) -> int:
+    """CAP_RULE on the "auto" rows."""
+    best_t = {r["cap"]: min(statistics.mean(s["T_all"]) for s in r["solvers"].values() if s.get("T_all"))
+              for r in rows if r["table"] == "auto"}
+    least = min(best_t.values())
+    return min(c for c, t in best_t.items() if t <= 1.01 * least)
+
+
+def cap_sweep(plugins, args, ga: dict, preps: dict, save) -> dict:
+    """Cycle time and planning time against the full-IK cap on one fixed and one turntable case;
+    the all-pairs bound table forced on and off at the default cap and the largest."""
+    out = {}
+    for name, caps, default in ((args.sweep_cases[0], SWEEP_FIXED, FIXED_CLUSTER),
+                                (args.sweep_cases[1], SWEEP_ANGLE, IK_PER_ANGLE)):
+        case = CASES[name]
+        prep = get_prep(plugins, preps, name, args)
+        cell = cell_inputs(plugins, prep, args.sweep_size, args.ratio or case["ratio"])
+        clusters = capped_travel(speed_platform(plugins, prep, case["tt"]), prep["scene"], cell["cands"],
+                                 prep["ctx"], max(caps))
+        sizes = np.bincount(clusters.node_candidate)
+        print(f"{name}: cap sweep at {args.sweep_size} candidates (cluster sizes at cap {max(caps)}: "
+              f"mean {sizes.mean():.1f}, max {sizes.max()})", flush=True)
+        rec = {"candidates": args.sweep_size, "ratio": cell["requirement"].ratio, "trials": args.sweep_trials,
+               "ga": dict(ga), "cap_per": "table angle" if case["tt"] else "viewpoint",
+               "cluster_sizes_at_largest_cap": {"mean": float(sizes.mean()), "max": int(sizes.max()),
+                                                "at_cap": int(np.sum(sizes >= max(caps) * (5 if case["tt"] else 1)))},
+               "load_start": os.getloadavg()[0], "commit": COMMIT, "previous_default": default, "rows": []}
+        for cap in caps:
+            rec["rows"].append(sweep_run(plugins, prep, case, cell, cap, "auto", args.sweep_trials, ga, args.seed))
+            out[name] = rec
+            save(caps=out)
+        for cap in (max(caps),):  # the bound table forced the other way
+            auto = next(r for r in rec["rows"] if r["cap"] == cap and r["table"] == "auto")
+            rec["rows"].append(sweep_run(plugins, prep, case, cell, cap, "off" if auto["bound_table"] else "on",
+                                         args.sweep_trials, ga, args.seed))
+            save(caps=out)
+        rec["chosen"], rec["rule"] = choose_cap(rec["rows"]), CAP_RULE
+        rec["load_end"] = os.getloadavg()[0]
+        print(f"  chosen cap: {rec['chosen']} ({CAP_RULE})", flush=True)
+        save(caps=out)
+    return out
+
+
+def get_prep(plugins, preps: dict, name: str, args) -> dict:
+    """The object's prepared pool (one per object: a turntable object's HS and LS share it)."""
     case = CASES[name]
-    done = {s["candidates"]: s for s in results.get(name, []) if s.get("trials", 0) >= args.trials}
-    todo = [s for s in args.sizes if s not in done]
-    if not todo:
-        return
-    solvers = args.solvers or (TURNING if case["tt"] else FIXED)
-    requirement = Requirement(multiplicity=1, ratio=args.ratio or case["ratio"])
-    t0 = time.perf_counter()
-    prep = prepare(plugins, case, args.sizes, args.patches, args.seed, args.pool_factor)
-    print(f"{name}: {prep['sampled']} sampled, {len(prep['valid'])} IK-valid "
-          f"(filter {prep['timings']['filter_s']:.1f} s)", flush=True)
-    for size in todo:
-        print(f"  {size} candidates", flush=True)
-        r = run_size(plugins, prep, size, solvers, args.trials, ga, args.seed, requirement, args.full_ik)
-        r["timings"] = prep["timings"]
-        r["case_wall_s"] = time.perf_counter() - t0
-        done[size] = r
-        results[name] = [done[s] for s in sorted(done)]
-        if args.out:
-            args.out.write_text(json.dumps(results, indent=1, default=float))
+    if case["object"] not in preps:
+        sampled = int(args.pool_factor * max(args.sizes + [args.sweep_size]))
+        prep = prepare(plugins, case, sampled, args.patches, args.seed)
+        print(f"{case['object']}: {prep['sampled']} sampled, {len(prep['valid'])} IK-valid "
+              f"(filter {prep['timings']['filter_s']:.1f} s)", flush=True)
+        preps[case["object"]] = prep
+    return preps[case["object"]]
+
+
+DEADLINE = [0.0]  # epoch seconds after which no new solver trial starts (--stop-at)
+
+
+class Deadline(Exception):
+    pass
+
+
+class Record:
+    """The results file, rewritten after every solver trial; ``running`` marks the trial in progress
+    so that a resumed run records a trial that killed the process (e.g. a C assert) as failed."""
+
+    def __init__(self, path: Path | None, resume: bool):
+        self.path = path
+        self.data = json.loads(path.read_text()) if resume and path and path.exists() else {}
+        stuck = self.data.pop("_running", None)
+        if stuck:
+            name, size, key, solver, trial = stuck
+            entry = next(e for e in self.data[name] if e["candidates"] == size)
+            entry[key][solver].update(missing=True, error=f"the process died in trial {trial} (see the log)")
+            print(f"resume: {name} {size} {key} {solver} trial {trial} died, recorded as failed", flush=True)
+
+    def entry(self, name: str, size: int) -> dict:
+        sizes = self.data.setdefault(name, [])
+        found = next((e for e in sizes if e["candidates"] == size), None)
+        if found is None:
+            found = {"candidates": size}
+            sizes.append(found)
+            sizes.sort(key=lambda e: e["candidates"])
+        return found
+
+    def save(self, running=None, caps=None) -> None:
+        if caps is not None:
+            self.data["_cap_sweep"] = caps
+        if running is not None:
+            self.data["_running"] = running
+        else:
+            self.data.pop("_running", None)
+        if self.path:
+            tmp = self.path.with_suffix(".tmp")
+            tmp.write_text(json.dumps(self.data, indent=1, default=float))
+            tmp.replace(self.path)
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cases", nargs="*", default=ORDER, choices=ORDER)
     ap.add_argument("--sizes", nargs="*", type=int, default=[200, 300, 400])
-    ap.add_argument("--trials", type=int, default=10)
+    ap.add_argument("--trials", type=int, default=10, help="trial passes over every case and size (trial-major)")
     ap.add_argument("--patches", type=int, default=600)
     ap.add_argument("--population", type=int, default=2000)
     ap.add_argument("--generations", type=int, default=240)
@@ -372,8 +557,15 @@ def main(argv=None) -> int:
     ap.add_argument("--exact-rounds", type=int, default=None, help="solvers' exact re-searches (default: theirs)")
     ap.add_argument("--pool-factor", type=float, default=2.5, help="sampled / wanted candidates")
     ap.add_argument("--ratio", type=float, default=None, help="coverage ratio (default: per case, see CASES)")
-    ap.add_argument("--resume", action="store_true", help="keep the sizes --out already holds")
+    ap.add_argument("--resume", action="store_true", help="keep the trials --out already holds")
     ap.add_argument("--out", type=Path, default=None)
+    ap.add_argument("--cap-sweep", action="store_true",
+                    help="first measure cycle and planning time against the full-IK cap (--sweep-cases), "
+                         "then run the cases with the caps it chooses")
+    ap.add_argument("--sweep-cases", nargs=2, default=["fixed-fandisk", "turntable-obj4-bunny-HS"])
+    ap.add_argument("--sweep-size", type=int, default=200)
+    ap.add_argument("--sweep-trials", type=int, default=2)
+    ap.add_argument("--stop-at", default=None, help="HH:MM (local time): start no solver trial after it")
     ap.add_argument("--format", type=Path, default=None, help="only print the tables of a results file")
     ap.add_argument("--micro", action="store_true", help="only time IK, collision, ruckig, bounds, motions")
     ap.add_argument("--interpolation", action="store_true",
@@ -386,19 +578,46 @@ def main(argv=None) -> int:
         print(micro())
         return 0
     if args.format:
-        results = json.loads(args.format.read_text())
+        results = {k: v for k, v in json.loads(args.format.read_text()).items() if not k.startswith("_")}
         print(markdown(results) + "\n\n" + gains(results))
         if any("solvers_full_ik" in s for sizes in results.values() for s in sizes):
             print("\n" + full_ik_table(results))
         return 0
+    if args.stop_at:
+        hh, mm = map(int, args.stop_at.split(":"))
+        now = time.localtime()
+        DEADLINE[0] = time.mktime(now[:3] + (hh, mm, 0) + now[6:])
     plugins = load_plugins()
     ga = {"population": args.population, "generations": args.generations}
     if args.exact_rounds is not None:
         ga["exact_rounds"] = args.exact_rounds
-    results = json.loads(args.out.read_text()) if args.resume and args.out and args.out.exists() else {}
-    for name in sorted(args.cases, key=ORDER.index):
-        run_case(plugins, name, args, ga, results)
-    print(markdown(results))
+    record, preps = Record(args.out, args.resume), {}
+    caps = {"fixed": FIXED_CLUSTER, "angle": IK_PER_ANGLE}
+    if args.cap_sweep:
+        sweep = record.data.get("_cap_sweep", {})
+        if not all("chosen" in sweep.get(n, {}) for n in args.sweep_cases):
+            sweep = cap_sweep(plugins, args, ga, preps, record.save)
+        caps = {"fixed": sweep[args.sweep_cases[0]]["chosen"], "angle": sweep[args.sweep_cases[1]]["chosen"]}
+    print(f"full-IK caps: {caps['fixed']} per viewpoint (fixed table), {caps['angle']} per table angle", flush=True)
+    cases = sorted(args.cases, key=ORDER.index)
+    try:
+        for trial in range(args.trials):
+            for name in cases:
+                prep = get_prep(plugins, preps, name, args)
+                for size in args.sizes:
+                    print(f"trial {trial}: {name} {size} candidates ({time.strftime('%H:%M:%S')}, "
+                          f"load {os.getloadavg()[0]:.1f})", flush=True)
+                    run_cell_trial(plugins, prep, name, size, trial, args, ga, caps, record.entry(name, size),
+                                   record.save)
+    except Deadline as stop:
+        print(f"stopped: {stop}", flush=True)
+        for name in cases:  # a cell cut inside its trial: the trials every solver finished
+            for entry in record.data.get(name, []):
+                done = [len(r["T_all"]) for k in ("solvers", "solvers_full_ik") for r in entry.get(k, {}).values()
+                        if not r.get("missing")]
+                entry["trials"] = min(done) if done else 0
+        record.save(running=None)
+    print(markdown({k: v for k, v in record.data.items() if not k.startswith("_")}))
     return 0
 
 

@@ -15,6 +15,7 @@ import argparse
 import dataclasses
 import json
 import os
+import pickle
 import statistics
 import subprocess
 import sys
@@ -85,9 +86,11 @@ def stage(plugins, kind, name, options):
     return cls(parse_options(cls.Options, options, f"{kind}.{name}"))
 
 
-def prepare(plugins, case: dict, sampled: int, patches_n: int, seed: int) -> dict:
+def prepare(plugins, case: dict, sampled: int, patches_n: int, seed: int, cache: Path | None = None) -> dict:
     """Scene, patches, the candidate pool realised by the arm (at the largest swept cap) of one
-    object; the speeds of a turntable object share it (see ``speed_platform``)."""
+    object; the speeds of a turntable object share it (see ``speed_platform``). ``cache``: a
+    pickle of an earlier run's realised pool and clusters (same arguments), written if missing;
+    everything else is recomputed and the candidate order is checked against it."""
     timings = {}
     ctx = StageContext(mission_dir=ROOT, rng=np.random.default_rng(seed))
     t0 = time.perf_counter()
@@ -108,10 +111,22 @@ def prepare(plugins, case: dict, sampled: int, patches_n: int, seed: int) -> dic
                               admissible=lambda p: platform.admissible(scene, p))
     pool = stage(plugins, "samplers", "dilation", {"count": sampled}).sample(problem, ctx)
     timings["sample_s"] = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    realised = platform.realise(scene, pool, ctx)  # the valid views, rolled as the arm holds them
-    timings["filter_s"] = time.perf_counter() - t0
+    key = {"sampled": sampled, "patches": patches_n, "seed": seed, "opts": platform_opts}
+    held = pickle.loads(cache.read_bytes()) if cache and cache.exists() else None
+    if held and held["key"] == key:
+        platform.setup(scene, ctx)
+        platform._clusters, platform._applied = held["clusters"], held["applied"]
+        realised, timings["filter_s"], timings["filter_cached"] = held["pool"], held["filter_s"], True
+    else:
+        t0 = time.perf_counter()
+        realised = platform.realise(scene, pool, ctx)  # the valid views, rolled as the arm holds them
+        timings["filter_s"] = time.perf_counter() - t0
     order = ctx.rng.permutation(len(realised))
+    if held and held["key"] == key and not np.array_equal(order, held["order"]):
+        raise SystemExit(f"{cache}: the candidate order differs from the cached run")
+    if cache and not (held and held["key"] == key):
+        cache.write_bytes(pickle.dumps({"key": key, "clusters": platform._clusters, "applied": platform._applied,
+                                        "pool": realised, "filter_s": timings["filter_s"], "order": order}))
     return dict(ctx=ctx, scene=scene, patches=patches, platform=platform, pool=realised, valid=order,
                 timings=timings, sampled=len(pool), platform_opts=platform_opts,
                 platforms={case["tt"]: platform}, cells={}, travel={})
@@ -453,13 +468,15 @@ def choose_cap(rows: list[dict]) -> int:
     return min(c for c, t in best_t.items() if t <= 1.01 * least)
 
 
-def cap_sweep(plugins, args, ga: dict, preps: dict, save) -> dict:
-    """Cycle time and planning time against the full-IK cap on one fixed and one turntable case;
-    the all-pairs bound table forced on and off at the default cap and the largest."""
-    out = {}
-    for name, caps, default in ((args.sweep_cases[0], SWEEP_FIXED, FIXED_CLUSTER),
-                                (args.sweep_cases[1], SWEEP_ANGLE, IK_PER_ANGLE)):
+def cap_sweep(plugins, args, ga: dict, preps: dict, save, out: dict) -> dict:
+    """Cycle time and planning time against the full-IK cap on ``--sweep-cases`` (per viewpoint on
+    a fixed table, per table angle on the turntable); the all-pairs bound table forced the other
+    way at the largest cap."""
+    for name in args.sweep_cases:
         case = CASES[name]
+        caps, default = (SWEEP_ANGLE, IK_PER_ANGLE) if case["tt"] else (SWEEP_FIXED, FIXED_CLUSTER)
+        if "chosen" in out.get(name, {}):
+            continue
         prep = get_prep(plugins, preps, name, args)
         cell = cell_inputs(plugins, prep, args.sweep_size, args.ratio or case["ratio"])
         clusters = capped_travel(speed_platform(plugins, prep, case["tt"]), prep["scene"], cell["cands"],
@@ -467,20 +484,22 @@ def cap_sweep(plugins, args, ga: dict, preps: dict, save) -> dict:
         sizes = np.bincount(clusters.node_candidate)
         print(f"{name}: cap sweep at {args.sweep_size} candidates (cluster sizes at cap {max(caps)}: "
               f"mean {sizes.mean():.1f}, max {sizes.max()})", flush=True)
-        rec = {"candidates": args.sweep_size, "ratio": cell["requirement"].ratio, "trials": args.sweep_trials,
-               "ga": dict(ga), "cap_per": "table angle" if case["tt"] else "viewpoint",
+        rec = {"candidates": args.sweep_size, "sampled": prep["sampled"], "ratio": cell["requirement"].ratio,
+               "trials": args.sweep_trials, "ga": dict(ga), "cap_per": "table angle" if case["tt"] else "viewpoint",
                "cluster_sizes_at_largest_cap": {"mean": float(sizes.mean()), "max": int(sizes.max()),
                                                 "at_cap": int(np.sum(sizes >= max(caps) * (5 if case["tt"] else 1)))},
                "load_start": os.getloadavg()[0], "commit": COMMIT, "previous_default": default, "rows": []}
+        out[name] = rec
         for cap in caps:
+            if DEADLINE[0] and time.time() > DEADLINE[0]:
+                rec["cut"] = f"--stop-at reached before cap {cap}"
+                break
             rec["rows"].append(sweep_run(plugins, prep, case, cell, cap, "auto", args.sweep_trials, ga, args.seed))
-            out[name] = rec
             save(caps=out)
-        for cap in (max(caps),):  # the bound table forced the other way
-            auto = next(r for r in rec["rows"] if r["cap"] == cap and r["table"] == "auto")
-            rec["rows"].append(sweep_run(plugins, prep, case, cell, cap, "off" if auto["bound_table"] else "on",
+        last = rec["rows"][-1]  # the bound table forced the other way at the largest cap that ran
+        if not (DEADLINE[0] and time.time() > DEADLINE[0]):
+            rec["rows"].append(sweep_run(plugins, prep, case, cell, last["cap"], "off" if last["bound_table"] else "on",
                                          args.sweep_trials, ga, args.seed))
-            save(caps=out)
         rec["chosen"], rec["rule"] = choose_cap(rec["rows"]), CAP_RULE
         rec["load_end"] = os.getloadavg()[0]
         print(f"  chosen cap: {rec['chosen']} ({CAP_RULE})", flush=True)
@@ -488,12 +507,22 @@ def cap_sweep(plugins, args, ga: dict, preps: dict, save) -> dict:
     return out
 
 
+def chosen_caps(sweep: dict) -> dict:
+    """{"fixed": cap, "angle": cap} from sweep records (the defaults where a kind was not swept)."""
+    caps = {"fixed": FIXED_CLUSTER, "angle": IK_PER_ANGLE}
+    for name, rec in sweep.items():
+        if "chosen" in rec:
+            caps["angle" if CASES[name]["tt"] else "fixed"] = rec["chosen"]
+    return caps
+
+
 def get_prep(plugins, preps: dict, name: str, args) -> dict:
     """The object's prepared pool (one per object: a turntable object's HS and LS share it)."""
     case = CASES[name]
     if case["object"] not in preps:
-        sampled = int(args.pool_factor * max(args.sizes + [args.sweep_size]))
-        prep = prepare(plugins, case, sampled, args.patches, args.seed)
+        sampled = int(args.pool_factor * max(args.sizes))
+        cache = args.prep_cache / f"{case['object']}.pkl" if args.prep_cache else None
+        prep = prepare(plugins, case, sampled, args.patches, args.seed, cache)
         print(f"{case['object']}: {prep['sampled']} sampled, {len(prep['valid'])} IK-valid "
               f"(filter {prep['timings']['filter_s']:.1f} s)", flush=True)
         preps[case["object"]] = prep
@@ -562,7 +591,13 @@ def main(argv=None) -> int:
     ap.add_argument("--cap-sweep", action="store_true",
                     help="first measure cycle and planning time against the full-IK cap (--sweep-cases), "
                          "then run the cases with the caps it chooses")
-    ap.add_argument("--sweep-cases", nargs=2, default=["fixed-fandisk", "turntable-obj4-bunny-HS"])
+    ap.add_argument("--sweep-cases", nargs="+", default=["fixed-fandisk", "turntable-obj4-bunny-HS"])
+    ap.add_argument("--sweep-only", action="store_true", help="stop after the cap sweep")
+    ap.add_argument("--prep-cache", type=Path, default=None,
+                    help="folder of realised pools (pickles) to reuse or write, one per object")
+    ap.add_argument("--prep-only", action="store_true", help="only prepare the cases' objects (fills --prep-cache)")
+    ap.add_argument("--caps-from", nargs="*", type=Path, default=None,
+                    help="records of earlier cap sweeps whose chosen caps the cases use")
     ap.add_argument("--sweep-size", type=int, default=200)
     ap.add_argument("--sweep-trials", type=int, default=2)
     ap.add_argument("--stop-at", default=None, help="HH:MM (local time): start no solver trial after it")
@@ -592,12 +627,19 @@ def main(argv=None) -> int:
     if args.exact_rounds is not None:
         ga["exact_rounds"] = args.exact_rounds
     record, preps = Record(args.out, args.resume), {}
-    caps = {"fixed": FIXED_CLUSTER, "angle": IK_PER_ANGLE}
+    if args.prep_only:
+        for name in sorted(args.cases, key=ORDER.index):
+            get_prep(plugins, preps, name, args)
+        return 0
+    sweep = dict(record.data.get("_cap_sweep", {}))
+    for path in args.caps_from or []:
+        sweep |= json.loads(path.read_text()).get("_cap_sweep", {})
     if args.cap_sweep:
-        sweep = record.data.get("_cap_sweep", {})
-        if not all("chosen" in sweep.get(n, {}) for n in args.sweep_cases):
-            sweep = cap_sweep(plugins, args, ga, preps, record.save)
-        caps = {"fixed": sweep[args.sweep_cases[0]]["chosen"], "angle": sweep[args.sweep_cases[1]]["chosen"]}
+        sweep = cap_sweep(plugins, args, ga, preps, record.save, sweep)
+        if args.sweep_only:
+            return 0
+    caps = chosen_caps(sweep)
+    record.data["_caps"] = caps | {"from": [str(p) for p in args.caps_from or []] or "this record"}
     print(f"full-IK caps: {caps['fixed']} per viewpoint (fixed table), {caps['angle']} per table angle", flush=True)
     cases = sorted(args.cases, key=ORDER.index)
     try:

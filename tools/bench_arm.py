@@ -351,25 +351,45 @@ def full_ik_table(results: dict) -> str:
 def interpolation(out: Path | None) -> str:
     """The demo cycle re-interpolated at 1 kHz as joint_trajectory_controller does (cubic from
     positions + velocities, quintic with accelerations): worst ratio to the limits for points on a
-    plain time grid and for the exporter's points (grid + every jerk switch)."""
+    plain time grid and for the exporter's points (grid + every jerk switch, grid times within
+    1 ms of a switch left out; the ROS YAML's with whole-nanosecond stamps), whether every limit
+    holds up to ``float_allowance``, and how large that allowance is for jerk."""
     from vcpp_arm.demo import demo_route
-    from vcpp_arm.interpolation import worst_ratios
+    from vcpp_arm.interpolation import CONTROLLER_RATE_HZ, float_allowance, worst_ratios
+    from vcpp_arm.export import ROS_STAMP_S
 
     platform, _, _, route = demo_route()
     cycle, arm = route.joint_cycle.trajectory, platform._setup.arm
-    rows, lines = [], ["| points | count | cubic: velocity / acceleration | quintic: velocity / acceleration |",
-                       "|---|---|---|---|"]
-    for rate in (20.0, 100.0, 1000.0):
-        for knots in (False, True):
-            t, q, v, a = cycle.sample(rate, knots=knots)
-            w = worst_ratios(t, q, v, a, arm.lower_rad, arm.upper_rad, cycle.limits)
-            rows.append({"rate_hz": rate, "knots": knots, "points": len(t), "worst": w})
-            lines.append(f"| {rate:g} Hz{' + jerk switches' if knots else ''} | {len(t)} | "
-                         f"{w['cubic']['velocity']:.9f} / {w['cubic']['acceleration']:.9f} | "
-                         f"{w['quintic']['velocity']:.9f} / {w['quintic']['acceleration']:.9f} |")
+    switches = np.unique(cycle.knots_s())
+    phase = np.diff(switches)
+    rows, lines = [], ["| points | count | shortest span | cubic: velocity / acceleration / jerk | quintic: velocity / "
+                       "acceleration / jerk | held (both) | largest jerk allowance / limit (quintic) |",
+                       "|---|---|---|---|---|---|---|"]
+    variants = [(rate, knots, False) for rate in (20.0, 100.0, 1000.0) for knots in (False, True)]
+    variants += [(20.0, True, True), (100.0, True, True)]
+    for rate, knots, ns in variants:
+        t, q, v, a = cycle.sample(rate, knots=knots, stamp_ns=ns)
+        stamp = ROS_STAMP_S if ns else 0.0
+        w = worst_ratios(t, q, v, a, arm.lower_rad, arm.upper_rad, cycle.limits, stamp_s=stamp)
+        ticks = np.union1d(np.arange(0.0, t[-1], 1.0 / CONTROLLER_RATE_HZ), t)
+        slack = float_allowance(t, q, v, a, True, ticks, cycle.limits.jerk, stamp)[3] / cycle.limits.jerk
+        rows.append({"rate_hz": rate, "knots": knots, "stamp_ns": ns, "points": len(t), "worst": w,
+                     "min_span_s": float(np.diff(t).min()), "jerk_allowance_max": float(slack.max()),
+                     "jerk_allowance_median": float(np.median(slack.max(axis=1)))})
+        label = f"{rate:g} Hz{' + jerk switches' if knots else ''}{', ns stamps (ROS YAML)' if ns else ''}"
+        c, qn = w["cubic"], w["quintic"]
+        lines.append(f"| {label} | {len(t)} | {1e6 * np.diff(t).min():.1f} us | "
+                     f"{c['velocity']:.9f} / {c['acceleration']:.9f} / {c['jerk']:.6f} | "
+                     f"{qn['velocity']:.9f} / {qn['acceleration']:.9f} / {qn['jerk']:.6f} | "
+                     f"{'yes' if c['held'] and qn['held'] else 'no'} | {slack.max():.2e} |")
+    meta = {"cycle_s": cycle.duration_s, "controller_rate_hz": CONTROLLER_RATE_HZ, "switches": int(len(switches)),
+            "shortest_phase_s": float(phase[phase > 0].min()), "phases_below_100us": int(np.sum((phase > 0) & (phase < 1e-4))),
+            "commit": COMMIT, "load": os.getloadavg()[0]}
     if out:
-        out.write_text(json.dumps({"cycle_s": cycle.duration_s, "rows": rows}, indent=1))
-    return "\n".join(lines)
+        out.write_text(json.dumps(meta | {"rows": rows}, indent=1))
+    return "\n".join(lines) + (f"\n\ncycle {meta['cycle_s']:.3f} s, {meta['switches']} jerk switches, shortest "
+                               f"ruckig phase {1e6 * meta['shortest_phase_s']:.1f} us "
+                               f"({meta['phases_below_100us']} phases under 100 us)")
 
 
 def micro(repeats: int = 5) -> str:

@@ -348,48 +348,68 @@ def full_ik_table(results: dict) -> str:
     return "\n".join(lines)
 
 
-def interpolation(out: Path | None) -> str:
-    """The demo cycle re-interpolated at 1 kHz as joint_trajectory_controller does (cubic from
-    positions + velocities, quintic with accelerations): worst ratio to the limits for points on a
-    plain time grid and for the exporter's points (grid + every jerk switch, grid times within
-    1 ms of a switch left out; the ROS YAML's with whole-nanosecond stamps), whether every limit
-    holds up to ``float_allowance``, and how large that allowance is for jerk."""
+def interpolation(out: Path | None, missions: list[str]) -> str:
+    """The demo cycle (and each of ``missions``' planned cycles) re-interpolated at 1 kHz as
+    joint_trajectory_controller does (cubic from positions + velocities, quintic with
+    accelerations): worst ratio to the limits for points on a plain time grid and for the
+    exporter's points (grid + every jerk switch, grid times within 1 ms of a switch left out; the
+    ROS YAML's with whole-nanosecond stamps), whether every limit holds up to ``float_allowance``,
+    and how large that allowance is for jerk (it grows as 1 / span^3 on the shortest spans)."""
     from vcpp_arm.demo import demo_route
-    from vcpp_arm.interpolation import CONTROLLER_RATE_HZ, float_allowance, worst_ratios
-    from vcpp_arm.export import ROS_STAMP_S
 
     platform, _, _, route = demo_route()
-    cycle, arm = route.joint_cycle.trajectory, platform._setup.arm
+    arm = platform._setup.arm
+    cycles = [("demo", route.joint_cycle.trajectory, arm.lower_rad, arm.upper_rad)]
+    if missions:
+        from vcpp.model.mission import load_mission
+        from vcpp.pipeline import run
+
+        plugins = load_plugins()
+        for path in missions:
+            jc = run(load_mission(Path(path)), plugins).route.joint_cycle
+            cycles.append((Path(path).stem, jc.trajectory, np.array(jc.cell_json["lower_rad"]),
+                           np.array(jc.cell_json["upper_rad"])))
+    lines, record = [], {"commit": COMMIT, "load_start": os.getloadavg()[0], "cycles": {}}
+    for label, cycle, lower, upper in cycles:
+        rows, meta, table = interpolation_rows(cycle, lower, upper, demo=label == "demo")
+        record["cycles"][label] = meta | {"rows": rows}
+        lines += [f"**{label}**: cycle {meta['cycle_s']:.3f} s, {meta['switches']} jerk switches, shortest ruckig "
+                  f"phase {1e6 * meta['shortest_phase_s']:.1f} us ({meta['phases_below_100us']} phases under 100 us)",
+                  "", table, ""]
+    record["load_end"] = os.getloadavg()[0]
+    if out:
+        out.write_text(json.dumps(record, indent=1))
+    return "\n".join(lines)
+
+
+def interpolation_rows(cycle, lower, upper, demo: bool) -> tuple[list, dict, str]:
+    """Rows (plain grids only for the demo; the exporter's points for every cycle), summary, table."""
+    from vcpp_arm.export import ROS_STAMP_S
+    from vcpp_arm.interpolation import CONTROLLER_RATE_HZ, worst_ratios
+
     switches = np.unique(cycle.knots_s())
     phase = np.diff(switches)
     rows, lines = [], ["| points | count | shortest span | cubic: velocity / acceleration / jerk | quintic: velocity / "
                        "acceleration / jerk | held (both) | largest jerk allowance / limit (quintic) |",
                        "|---|---|---|---|---|---|---|"]
-    variants = [(rate, knots, False) for rate in (20.0, 100.0, 1000.0) for knots in (False, True)]
+    variants = [(rate, knots, False) for rate in (20.0, 100.0, 1000.0) for knots in ((False, True) if demo else (True,))]
     variants += [(20.0, True, True), (100.0, True, True)]
     for rate, knots, ns in variants:
         t, q, v, a = cycle.sample(rate, knots=knots, stamp_ns=ns)
         stamp = ROS_STAMP_S if ns else 0.0
-        w = worst_ratios(t, q, v, a, arm.lower_rad, arm.upper_rad, cycle.limits, stamp_s=stamp)
-        ticks = np.union1d(np.arange(0.0, t[-1], 1.0 / CONTROLLER_RATE_HZ), t)
-        slack = float_allowance(t, q, v, a, True, ticks, cycle.limits.jerk, stamp)[3] / cycle.limits.jerk
+        w = worst_ratios(t, q, v, a, lower, upper, cycle.limits, stamp_s=stamp)
         rows.append({"rate_hz": rate, "knots": knots, "stamp_ns": ns, "points": len(t), "worst": w,
-                     "min_span_s": float(np.diff(t).min()), "jerk_allowance_max": float(slack.max()),
-                     "jerk_allowance_median": float(np.median(slack.max(axis=1)))})
+                     "min_span_s": float(np.diff(t).min())})
         label = f"{rate:g} Hz{' + jerk switches' if knots else ''}{', ns stamps (ROS YAML)' if ns else ''}"
         c, qn = w["cubic"], w["quintic"]
         lines.append(f"| {label} | {len(t)} | {1e6 * np.diff(t).min():.1f} us | "
                      f"{c['velocity']:.9f} / {c['acceleration']:.9f} / {c['jerk']:.6f} | "
                      f"{qn['velocity']:.9f} / {qn['acceleration']:.9f} / {qn['jerk']:.6f} | "
-                     f"{'yes' if c['held'] and qn['held'] else 'no'} | {slack.max():.2e} |")
+                     f"{'yes' if c['held'] and qn['held'] else 'no'} | {qn['jerk_allowance']:.2e} |")
     meta = {"cycle_s": cycle.duration_s, "controller_rate_hz": CONTROLLER_RATE_HZ, "switches": int(len(switches)),
-            "shortest_phase_s": float(phase[phase > 0].min()), "phases_below_100us": int(np.sum((phase > 0) & (phase < 1e-4))),
-            "commit": COMMIT, "load": os.getloadavg()[0]}
-    if out:
-        out.write_text(json.dumps(meta | {"rows": rows}, indent=1))
-    return "\n".join(lines) + (f"\n\ncycle {meta['cycle_s']:.3f} s, {meta['switches']} jerk switches, shortest "
-                               f"ruckig phase {1e6 * meta['shortest_phase_s']:.1f} us "
-                               f"({meta['phases_below_100us']} phases under 100 us)")
+            "shortest_phase_s": float(phase[phase > 1e-7].min()),
+            "phases_below_100us": int(np.sum((phase > 1e-7) & (phase < 1e-4)))}
+    return rows, meta, "\n".join(lines)
 
 
 def micro(repeats: int = 5) -> str:
@@ -622,12 +642,13 @@ def main(argv=None) -> int:
     ap.add_argument("--sweep-trials", type=int, default=2)
     ap.add_argument("--stop-at", default=None, help="HH:MM (local time): start no solver trial after it")
     ap.add_argument("--format", type=Path, default=None, help="only print the tables of a results file")
+    ap.add_argument("--missions", nargs="*", default=[], help="--interpolation: also these missions' cycles")
     ap.add_argument("--micro", action="store_true", help="only time IK, collision, ruckig, bounds, motions")
     ap.add_argument("--interpolation", action="store_true",
                     help="only re-interpolate the demo cycle at 1 kHz (cubic, quintic) against its limits")
     args = ap.parse_args(argv)
     if args.interpolation:
-        print(interpolation(args.out))
+        print(interpolation(args.out, args.missions))
         return 0
     if args.micro:
         print(micro())

@@ -28,7 +28,9 @@ class ArmTrajectoryExporter(StageBase):
     """Samples the cycle at ``rate_hz`` (the ROS YAML at ``ros_rate_hz``), plus every switch of a
     joint's jerk, so that a controller interpolating the points by cubic (positions + velocities)
     or quintic (+ accelerations) polynomials at any rate reproduces the motion and its limits
-    (re-checked at ``CONTROLLER_RATE_HZ`` = 1 kHz before writing; the result is in the JSON);
+    (re-checked at ``CONTROLLER_RATE_HZ`` = 1 kHz before writing, exactly up to float64 rounding;
+    the result is in the JSON, whose ``jerk_allowance`` says how exactly jerk could be checked: not
+    at all on a ~12 us span between jerk switches, see interpolation.py);
     writes joint_trajectory.{csv,json,yaml}, scan_triggers.csv, arm_cell.json and robot.urdf."""
 
     name: ClassVar[str] = "arm-trajectory"

@@ -4,12 +4,21 @@ The controller interpolates consecutive points with a cubic polynomial when they
 and velocities and with a quintic one when they also carry accelerations (Hermite conditions at
 both ends); scipy's BPoly.from_derivatives builds exactly these polynomials.
 
-Limits are checked exactly, up to what float64 points can say: a span of length h turns an error
-e in an end position into up to C e / h^3 of jerk (C = 12 cubic, 60 quintic), so a 12 us ruckig
-phase (mission 40 has them) lets half an ulp of a 2 rad position read as ~0.5 % of a jerk limit.
-``float_allowance`` bounds that per tick from the span's own data (its values' rounding, the
-time stamps' rounding, and for nanosecond stamps the up to 0.5 ns a jerk switch moved), and a
-limit counts as held when |value| <= limit + allowance.
+Limits are checked exactly, up to what float64 points can say. A span of length h turns an
+error e in an end value into up to C e / h^3 of jerk (C = 12 cubic, 60 quintic; acceleration
+and velocity feel it as 1 / h^2 and 1 / h). ``float_allowance`` bounds that per tick from the
+span's own data (16 ulps of each joint's largest value, the time stamps' rounding, and for
+nanosecond stamps the up to 0.5 ns a jerk switch moved), and a limit counts as held when
+|value| <= limit + allowance. For jerk that bound is only useful on spans that are not too short:
+at |q| = 2 rad and the bundled arm's 61 rad/s^3 (joints 1-3) it is 7e-6 of the limit on a 1 ms
+span (cubic 1.4e-6), 0.7 % on 100 us (0.14 %), but 4.0 x the limit on a 12 us span (cubic 0.81 x):
+**a ruckig phase of ~12 us cannot have its jerk checked from float64 points** (a jerk several
+times the limit would pass there); its position, velocity and acceleration still are, to ~5e-5
+of their limits. Grid times within 1 ms of a switch are left out (trajectory.GRID_CLEAR_S), so
+only a span between two jerk switches (one joint's ruckig phase, or two joints' switches that
+close) can be that short; ``worst_ratios`` reports the largest jerk allowance
+as a fraction of the limit (``jerk_allowance``), so every export says how exactly its jerk was
+checked (tools/bench_arm.py --interpolation measures it on the demo and mission cycles).
 """
 from __future__ import annotations
 
@@ -92,7 +101,9 @@ def worst_ratios(t: np.ndarray, q: np.ndarray, v: np.ndarray, a: np.ndarray, low
                  stamp_s: float = 0.0) -> dict:
     """{"cubic"|"quintic": {quantity: max |value| / limit}} over the controller ticks and the
     points, positions as the largest excursion beyond a limit (rad, 0 inside); ``held``: every
-    value within its limit widened by ``float_allowance`` (what float64 points can say)."""
+    value within its limit widened by ``float_allowance`` (what float64 points can say);
+    ``jerk_allowance``: that widening's largest share of a jerk limit (above ~1 the points cannot
+    show the jerk limit held, see the module docstring)."""
     ticks = np.union1d(np.arange(0.0, t[-1], 1.0 / rate_hz), t)
     caps = (limits.velocity, limits.acceleration, limits.jerk)
     out = {}
@@ -103,6 +114,7 @@ def worst_ratios(t: np.ndarray, q: np.ndarray, v: np.ndarray, a: np.ndarray, low
         for value, cap, allowed in zip((vel, ac, jerk), caps, slack[1:]):
             held &= bool(np.all(np.abs(value) <= cap + allowed))
         out[name] = {"position_excess_rad": float(max(0.0, (lower - p).max(), (p - upper).max())),
+                     "jerk_allowance": float((slack[3] / limits.jerk).max()),
                      "velocity": float((np.abs(vel) / limits.velocity).max()),
                      "acceleration": float((np.abs(ac) / limits.acceleration).max()),
                      "jerk": float((np.abs(jerk) / limits.jerk).max()),

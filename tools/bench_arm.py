@@ -348,6 +348,29 @@ def full_ik_table(results: dict) -> str:
     return "\n".join(lines)
 
 
+def cap_table(sweep: dict) -> str:
+    """Per swept case and cap: nodes, bound table, cycle time and planning time per solver."""
+    lines = []
+    for name, rec in sweep.items():
+        lines += [f"\n**{name}**, {rec['candidates']} candidates, delta {100 * rec['ratio']:.1f} %, cap per "
+                  f"{rec['cap_per']}, {rec['trials']} trial(s), GA {rec['ga']['population']} x "
+                  f"{rec['ga']['generations']}; chosen: **{rec.get('chosen', 'n/a')}** (load {rec['load_start']:.1f}"
+                  f"-{rec.get('load_end', float('nan')):.1f}){' — cut: ' + rec['cut'] if rec.get('cut') else ''}\n",
+                  "| cap | nodes | bound table | rkga-scgtsp T (N) | planning s | cover-lkh-ls T (N) | planning s |",
+                  "|---|---|---|---|---|---|---|"]
+        for row in rec["rows"]:
+            cells = []
+            for solver in FULL_IK:
+                r = row["solvers"].get(solver, {})
+                cells += ([f"{statistics.mean(r['T_all']):.2f} ({statistics.mean(r['N_all']):.1f})",
+                           f"{statistics.mean(r['solve_all']):.1f}"] if r.get("T_all") else ["n/a", "n/a"])
+            table = f"{'yes' if row['bound_table'] else 'no'} ({row['bound_table_mb']:.0f} MB)" if row["bound_table"] \
+                else "no"
+            forced = "" if row["table"] == "auto" else f" (forced {row['table']})"
+            lines.append(f"| {row['cap']} | {row['nodes']} | {table}{forced} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def interpolation(out: Path | None, missions: list[str]) -> str:
     """The demo cycle (and each of ``missions``' planned cycles) re-interpolated at 1 kHz as
     joint_trajectory_controller does (cubic from positions + velocities, quintic with
@@ -641,7 +664,7 @@ def main(argv=None) -> int:
     ap.add_argument("--sweep-size", type=int, default=200)
     ap.add_argument("--sweep-trials", type=int, default=2)
     ap.add_argument("--stop-at", default=None, help="HH:MM (local time): start no solver trial after it")
-    ap.add_argument("--format", type=Path, default=None, help="only print the tables of a results file")
+    ap.add_argument("--format", type=Path, nargs="+", default=None, help="only print the tables of results files")
     ap.add_argument("--missions", nargs="*", default=[], help="--interpolation: also these missions' cycles")
     ap.add_argument("--micro", action="store_true", help="only time IK, collision, ruckig, bounds, motions")
     ap.add_argument("--interpolation", action="store_true",
@@ -654,10 +677,17 @@ def main(argv=None) -> int:
         print(micro())
         return 0
     if args.format:
-        results = {k: v for k, v in json.loads(args.format.read_text()).items() if not k.startswith("_")}
-        print(markdown(results) + "\n\n" + gains(results))
-        if any("solvers_full_ik" in s for sizes in results.values() for s in sizes):
-            print("\n" + full_ik_table(results))
+        data, sweep = {}, {}
+        for path in args.format:
+            d = json.loads(path.read_text())
+            sweep |= d.get("_cap_sweep", {})
+            data |= {k: v for k, v in d.items() if not k.startswith("_")}
+        if data:
+            print(markdown(data) + "\n\n" + gains(data))
+            if any("solvers_full_ik" in s for sizes in data.values() for s in sizes):
+                print("\n" + full_ik_table(data))
+        if sweep:
+            print(cap_table(sweep))
         return 0
     if args.stop_at:
         hh, mm = map(int, args.stop_at.split(":"))

@@ -86,24 +86,30 @@ def grid(patches: int):
                     yield f"{label}|{depth}|{angle}|{count}", scene, pts, cam, samplers(count)
 
 
-def run(seeds: int, patches: int, ilp_s: float, log, done: frozenset) -> None:
-    """Seed-major, so a run cut short still covers every cell."""
+RKGA_SIZE = (200, 40, 15)  # population, generations, stall (0: none); the thesis's: 2,000 x 240, no stall
+
+
+def run(seeds: int, patches: int, ilp_s: float, log, done: frozenset, rkga_size=RKGA_SIZE,
+        only=(), sampler_names=None) -> None:
+    """Seed-major, so a run cut short still covers every cell. ``only``: run the cells whose label
+    contains one of these; ``sampler_names``: these samplers only (the GA-size check runs a few cells)."""
     plat = {"clearance_m": 1.0, "min_altitude_m": 1.0, "max_altitude_m": 400.0}
     req = Requirement(multiplicity=1, ratio=0.99)
-    rk = ("rkga", {"population": 200, "generations": 40, "stall_generations": 15})
-    cells, instances = list(grid(patches)), {}
+    pop, gens, stall = rkga_size
+    rk = ("rkga", {"population": pop, "generations": gens, "stall_generations": stall or None})
+    cells, instances = [c for c in grid(patches) if not only or any(o in c[0] for o in only)], {}
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
                             cwd=Path(__file__).resolve().parent).stdout.strip() or None
     for seed in range(seeds):
         for cell, scene, pts, cam, specs in cells:
             for sname, spec in specs.items():
-                if (cell, sname, seed) in done:
+                if (cell, sname, seed) in done or (sampler_names and sname not in sampler_names):
                     continue
                 key = (cell.split("|")[0], cell.split("|")[3], sname)
                 instances.setdefault(key, bv.stage("samplers", *spec))
                 solvers = {"greedy": ("greedy", {}), "rkga": rk, "ilp": ("ilp", {"time_limit_s": ilp_s})}
                 r = bv.run_cell(scene, pts, cam, req, instances[key], solvers, plat, seed)
-                r.update(cell=cell, sampler=sname, seed=seed, patches=len(pts), ilp_limit_s=ilp_s,
+                r.update(cell=cell, sampler=sname, seed=seed, patches=len(pts), ilp_limit_s=ilp_s, rkga_size=list(rkga_size),
                          patcher=pts.info.get("method"), patch_fidelity=pts.info.get("fidelity"), commit=commit)
                 log.write(json.dumps(r) + "\n")
                 log.flush()
@@ -209,13 +215,19 @@ def main(argv=None) -> int:
     ap.add_argument("--json", type=Path, default=Path("/tmp/bench_fig49.jsonl"), help="raw records (JSON lines)")
     ap.add_argument("--resume", action="store_true", help="keep the runs already in --json, do the rest")
     ap.add_argument("--summarise", type=Path, nargs="*", default=None, help="only summarise these records")
+    ap.add_argument("--rkga", type=int, nargs=3, default=list(RKGA_SIZE), metavar=("POP", "GENS", "STALL"),
+                    help="RKGA population, generations and stall generations (0: no stall); default 200 40 15, "
+                         "the thesis's 2000 240 0")
+    ap.add_argument("--only", nargs="*", default=(), help="run only the cells whose label contains one of these, "
+                                                         "e.g. 'set1 64x79x13|30|80|1000'")
+    ap.add_argument("--samplers", nargs="*", default=None, help="run only these samplers (medial, sampling, offset)")
     args = ap.parse_args(argv)
     if args.summarise is None:
         old = [json.loads(x) for x in args.json.read_text().splitlines() if x.strip()] \
             if args.resume and args.json.exists() else []
         done = frozenset((r["cell"], r["sampler"], r["seed"]) for r in old)
         with args.json.open("a" if args.resume else "w") as log:
-            run(args.seeds, args.patches, args.ilp_time, log, done)
+            run(args.seeds, args.patches, args.ilp_time, log, done, tuple(args.rkga), args.only, args.samplers)
         files = [args.json]
     else:
         files = args.summarise

@@ -39,6 +39,8 @@ SOURCES = {  # experiment -> raw record files (JSON lines or JSON), relative to 
     "viewplan_old": ["viewplan/table_3_3.jsonl", "viewplan/table_3_4.jsonl", "viewplan/table_5_2.jsonl"],
     "fig49": ["viewplan/fig_4_9_surface.jsonl"],
     "fig49_old": ["viewplan/fig_4_9_like.jsonl"],
+    # a few Fig. 4.9 cells re-run with the thesis's GA size (2,000 x 240, no stall), seed 0
+    "fig49_ga": ["viewplan/fig_4_9_ga_size.jsonl"],
     # the same seeds re-run on each side of 309e06c by later code (the check that only the patches moved)
     "viewplan_pre13": ["viewplan/optimum.jsonl"],
     "viewplan_post13": ["viewplan/optimum_surface.jsonl"],
@@ -310,6 +312,8 @@ def fig_4_9_and_4_10() -> list[str]:
               "podium-and-shaft stand-in; viewing angles 70/80/90 deg and delta 99 % are our choice (the "
               "text names none); 1,000 and 2,000 candidates; RKGA 200 x 40 with stall 15 for the thesis's "
               "2,000 x 240 (sec. 4.2.2). " + sources_line("fig49")]
+    lines += ["", "The GA size: a few of the runs above repeated with the thesis's GA size (sec. 4.2.2), "
+              "the same cells, candidates and seed:", ""] + ga_size_check()
     return lines
 
 
@@ -343,12 +347,44 @@ def fig_4_9_reading(rows: list[dict]) -> str:
             f"{span(per_set['offset'], 1)} %. Against the chapter 3 sampler it needs "
             f"{_more_or_fewer(overall['sampling', 'rkga'])} ({_more_or_fewer(overall['sampling', 'ilp'])} with the "
             f"ILP; thesis {t_smp:.1f} % fewer), per set {span(per_set['sampling'], 1)} % fewer (negative: more); "
-            + "; ".join(f"at fod {d} m {_more_or_fewer(v)}" for d, v in fod.items())
+            + "; ".join(f"at fod {d} m {_more_or_fewer(v)}" for d, v in fod.items() if v == v)
             + f" (RKGA, over the angles, counts and sets). Medial's candidates see every patch but "
             f"{span(list(unseen.values()), 2)} % per set, most unseen on {worst} ({fmt(unseen[worst], 2)} %)"
             + (": our medial object (the ridge of the dilated volume) has no branch into the concave edge where "
                "the podium roof meets the shaft (found on the old patches, one seed checked)." if "set4" in worst else ".")
             + fig_4_10)
+
+
+def ga_size_check() -> list[str]:
+    """The thesis's GA size (2,000 x 240, no stall) against the 200 x 40 of Fig. 4.9's runs, on the same
+    cells and seeds (the same candidates when greedy's cover and the candidate count agree)."""
+    pop, gens = thesis("Sec. 4.2.2 (the GA of Fig. 4.9)", "chapter 4's partial-SCP GA")[:2]
+    if not all((RESULTS / name).exists() for name in SOURCES["fig49_ga"]):
+        return ["Not run yet: no record " + ", ".join(f"`{n}`" for n in SOURCES["fig49_ga"]) + "."]
+    base = {run_key(r): r for r in records("fig49")}
+    pairs = [(base[run_key(r)], r) for r in records("fig49_ga") if run_key(r) in base]
+    if not pairs:
+        return ["No GA-size runs match the Fig. 4.9 record."]
+    body, same = [], 0
+    for a, b in pairs:
+        alike = (a["candidates"], a["solvers"]["greedy"]["n"]) == (b["candidates"], b["solvers"]["greedy"]["n"])
+        same += alike
+        ra, rb = a["solvers"]["rkga"], b["solvers"]["rkga"]
+        body.append([a["cell"].replace("|", " / "), a["sampler"], str(a["candidates"]), str(a["solvers"]["greedy"]["n"]),
+                     f"{ra['n']} ({fmt(ra['time_s'])} s)", f"{rb['n']} ({fmt(rb['time_s'])} s)",
+                     str(b["solvers"]["ilp"]["n"]), "yes" if alike else "no"])
+    small, large = [a["solvers"]["rkga"]["n"] for a, _ in pairs], [b["solvers"]["rkga"]["n"] for _, b in pairs]
+    sizes = {tuple(b.get("rkga_size", ())) for _, b in pairs}
+    return table(["cell (set / fod / beta / candidates)", "sampler", "candidates", "greedy n",
+                  "rkga 200 x 40, stall 15: n (s)", f"rkga {pop:g} x {gens:g}, no stall: n (s)", f"ilp n ({pairs[0][1]['ilp_limit_s']:g} s)",
+                  "same candidates"], body) + [
+        "", f"On {len(pairs)} runs (seed 0; {same} with the same candidates, greedy's cover and count equal), "
+        f"the thesis's GA size (sec. 4.2.2) finds {sum(x < y for y, x in zip(small, large))} smaller, "
+        f"{sum(x == y for y, x in zip(small, large))} equal and {sum(x > y for y, x in zip(small, large))} larger "
+        f"covers than the 200 x 40 of the runs above (mean n {fmt(mean(small))} -> {fmt(mean(large))}), in a median "
+        f"{fmt(float(np.median([b['solvers']['rkga']['time_s'] for _, b in pairs])))} s per solve against "
+        f"{fmt(float(np.median([a['solvers']['rkga']['time_s'] for a, _ in pairs])))} s ({loads([b for _, b in pairs])}). "
+        f"Run sizes in the record: {sorted(sizes)}. " + sources_line("fig49_ga")]
 
 
 def chapter4_runtime() -> list[str]:
@@ -419,7 +455,9 @@ def table_5_2_like() -> list[str]:
             met = sum(s["met"] for s in got)
             cells.append(f"{fmt(mean([s['n'] for s in got]))} ({fmt(100 * mean([s['delta'] for s in got]))} %, "
                          f"{met}/{len(got)} met)")
-        body.append([label, str(gamma), f"{t_n:g}", *cells])
+        body.append([label, str(gamma), f"{t_n:g}", *cells,
+                     f"{span([r['patches'] for r in g])} patches; {span([r['candidates'] for r in g])} candidates "
+                     f"up to {span([r['depth_max_m'] for r in g])} m; {len({r['seed'] for r in g})} seeds"])
     depth = sorted({r["depth_max_m"] for r in runs})
     alg4 = [r["solvers"]["alg4"] for r in runs if "alg4" in r["solvers"]]
     stuck = [s for s in alg4 if not s["met"]]
@@ -429,7 +467,7 @@ def table_5_2_like() -> list[str]:
                if stuck else f"Alg. 4 as written meets the requirement in all {len(alg4)} runs. ")
     return table(["thesis building / vcpp stand-in", "gamma", "thesis Alg. 4 n",
                   "vcpp Alg. 4 as written: n (delta, runs meeting 99.5 %)", "vcpp connected-greedy (bridging)",
-                  "vcpp connected-ilp", "vcpp plain cover (ilp), not connected"], body) + [
+                  "vcpp connected-ilp", "vcpp plain cover (ilp), not connected", "what differs (this cell)"], body) + [
         "", f"Candidates up to {'/'.join(f'{d:g}' for d in depth)} m from the building (the camera's range), "
         f"{mean([r['candidates'] for r in runs]):.0f} per instance, {len({r['seed'] for r in runs})} seeds, "
         f"{span([r['patches'] for r in runs])} patches (the real-surface patches: this record was made after "
@@ -528,26 +566,76 @@ def moved_fig_4_9() -> list[str]:
          "medial n_res (rkga)", "sampling n_res", "offset n_res", "medial: unseeable patches %"], body) + [""]
 
 
-def _same_runs(a: list[dict], b: list[dict], solver: str = "greedy") -> tuple[int, int]:
-    """(equal, shared): runs of the same (table, cell, sampler, seed) in both sets whose patches,
-    candidates and `solver` cover size are equal."""
+def _same_runs(a: list[dict], b: list[dict], solver: str = "greedy") -> tuple[int, list[str]]:
+    """(shared, differing): runs of the same (table, cell, sampler, seed) in both sets, and those whose
+    patches, candidates or `solver` cover size differ, described."""
     index = {run_key(r): r for r in a}
     shared = [(index[run_key(r)], r) for r in b if run_key(r) in index and solver in r["solvers"]
               and solver in index[run_key(r)]["solvers"]]
-    equal = sum(1 for x, y in shared if (x["patches"], x["candidates"], x["solvers"][solver]["n"])
-                == (y["patches"], y["candidates"], y["solvers"][solver]["n"]))
-    return equal, len(shared)
+    fields = lambda r: (r["patches"], r["candidates"], r["solvers"][solver]["n"])  # noqa: E731
+    differ = [f"Table {y.get('table')} {y['cell']} {y['sampler']} seed {y['seed']}: {solver} "
+              f"{x['solvers'][solver]['n']} -> {y['solvers'][solver]['n']} (patches {x['patches']} / {y['patches']}, "
+              f"candidates {x['candidates']} / {y['candidates']})" for x, y in shared if fields(x) != fields(y)]
+    return len(shared), differ
 
 
 def same_code() -> str:
     """Evidence that only the patches moved the thesis's-method columns: the same seeds re-run by
     later code on the same patches give the same greedy covers."""
-    old = _same_runs(records("viewplan_old"), records("viewplan_pre13"))
-    new = _same_runs(records("viewplan_post13"), records("viewplan"))
-    return (f"Checked: on the old patches, the last runs before 309e06c (`optimum.jsonl`) repeat the old "
-            f"records' greedy covers, candidates and patch counts in {old[0]} of {old[1]} shared runs; on the "
-            f"new patches, today's runs repeat those of the day 309e06c landed (`optimum_surface.jsonl`) in "
-            f"{new[0]} of {new[1]} shared runs. ")
+    text = []
+    for label, (a, b) in (("on the old patches, the last runs before 309e06c (`optimum.jsonl`) against the old "
+                           "records", ("viewplan_old", "viewplan_pre13")),
+                          ("on the new patches, today's runs against those of the day 309e06c landed "
+                           "(`optimum_surface.jsonl`)", ("viewplan_post13", "viewplan"))):
+        if set(SOURCES[a]) == set(SOURCES[b]):
+            text.append(f"{label}: not checked yet (today's records are that record)")
+            continue
+        shared, differ = _same_runs(records(a), records(b))
+        text.append(f"{label}: greedy covers, candidate and patch counts equal in {shared - len(differ)} of "
+                    f"{shared} shared runs" + (f" (not: {'; '.join(differ)}; not traced)" if differ else ""))
+    return "Checked: " + "; ".join(text) + ". "
+
+
+def _change_pct(old: list[dict], new: list[dict], sampler: str, solver: str) -> float:
+    """Mean over cells of 100 (n_now - n_before) / n_before for (sampler, solver), on the shared runs."""
+    old, new = _common(old, new)
+    vals = []
+    for cell in dict.fromkeys(r["cell"] for r in new):
+        a = _cell_mean([r for r in old if r["cell"] == cell], sampler, solver)[0]
+        b = _cell_mean([r for r in new if r["cell"] == cell], sampler, solver)[0]
+        vals.append(-pct_fewer(b, a))
+    return mean(vals)  # nan (left out below) when no cell has the pair on both sides
+
+
+def moves_summary() -> str:
+    """One line per table: the mean change of the thesis's-method covers, per sampler."""
+    parts = []
+    for table_no, pairs in (("3.3", (("ch. 3 sampler", "dilation", "greedy"), ("offset", "offset", "greedy"),
+                                     ("sphere", "sphere", "greedy"))),
+                            ("3.4", (("ch. 3 sampler", "dilation", "greedy"), ("offset", "offset", "greedy"),
+                                     ("sphere", "sphere", "greedy"))),
+                            ("5.2", (("connected-greedy", "dilation", "connected-greedy"),
+                                     ("plain greedy", "dilation", "greedy")))):
+        old, new = _ch3_runs("viewplan_old", table_no), _ch3_runs("viewplan", table_no)
+        moved = [(name, _change_pct(old, new, smp, sol)) for name, smp, sol in pairs] if new else []
+        moved = [f"{name} {v:+.1f} %" for name, v in moved if v == v]
+        if moved:
+            parts.append(f"Table {table_no}: " + ", ".join(moved))
+    old, new = records("fig49_old"), records("fig49")
+    parts.append("Fig. 4.9 (rkga, over the cells both ran): " + ", ".join(
+        f"{smp} {_change_pct(old, new, smp, 'rkga'):+.1f} %" for smp in ("medial", "sampling", "offset")))
+    return ("How much the thesis's-method covers moved (mean over cells of 100 (n_now - n_before) / n_before): "
+            + "; ".join(parts) + ".")
+
+
+def fidelity_note() -> str:
+    """The real-surface patches' fidelity as the Fig. 4.9 runs recorded it (bench_fig49 writes it per run)."""
+    fid = [r["patch_fidelity"] for r in records("fig49") if r.get("patch_fidelity")]
+    if not fid:
+        return "fidelity not recorded"
+    return (f"in the Fig. 4.9 runs every patch sample lies within {max(f['sample_distance_max_m'] for f in fid):.1e} m "
+            f"of the target and no patch normal is more than {max(f['normal_deviation_max_deg'] for f in fid):.1f} "
+            "degrees from a face it covers")
 
 
 def what_moved() -> list[str]:
@@ -556,14 +644,17 @@ def what_moved() -> list[str]:
              "(faces of the target cut into near-equal-area patches on the real surface, occlusion by the "
              "real target, obstacles and ground), means over each record's seeds; `before -> now`.", ""]
     lines += moved_chapter3("3.3") + moved_chapter3("3.4") + moved_table_5_2() + moved_fig_4_9()
+    lines += [moves_summary(), ""]
     lines += ["Why they move. (1) The patch sets differ: the old patcher shared `target_patches` out by area "
-              "including floor faces it dropped afterwards and remeshed the target (its patches lay up to "
-              "0.41 m off the real surface, issue 13), so it gave fewer patches than asked (the counts above); "
+              "including floor faces it dropped afterwards and remeshed the target (issue 13 measured its patches "
+              "up to 0.41 m off the real surface), so it gave fewer patches than asked (the counts above); "
               "the new one cuts the target's own faces, keeps edges sharper than `feature_deg` and gives the "
               "count asked for. (2) The offset sampler puts one "
-              "candidate per patch, so its candidate count follows the patch count (column above), and its "
-              "n_res with it. (3) Occlusion is by the real target: the old patches that lay inside the surface "
-              "were hidden, the new ones are not. (4) The samplers and greedy give the same covers on the same "
+              "candidate per patch along the patch's normal, so its candidate count follows the patch count "
+              "(column above) and its aim follows the normals, which are now the area-weighted normals of the faces each patch covers ("
+              f"{fidelity_note()}), where the remeshed patches' were tilted (issue 13 measured up to 91 degrees "
+              "on buildings); how much of the offset columns' move this explains is not measured here. (3) The occluder changed: the old runs occluded with the remeshed patch surface "
+              "itself, the new ones with the real target, obstacles and ground. (4) The samplers and greedy give the same covers on the same "
               "patches in the code of both record sets (checked below), so the greedy columns move only by "
               "(1)-(3) (the RKGA is not checked this way: no record ran it on both sides of a code change); the ILP is issue 15's new one in the new records (and lp-round is new), "
               "so \"vcpp best\" also moves by the solver. Table 5.2 like for like "

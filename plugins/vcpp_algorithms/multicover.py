@@ -138,10 +138,14 @@ class CoverState:
         return pick, int(score[pick])
 
 
-def greedy(visibility: sp.csr_matrix, target: CoverTarget, *, stop_when_stuck: bool = False) -> np.ndarray:
-    """Max-gain greedy multi-cover (thesis Alg. 3). When nothing adds coverage before the
-    target is met it raises StageError, or returns what it has with ``stop_when_stuck``."""
+def greedy(visibility: sp.csr_matrix, target: CoverTarget, *, stop_when_stuck: bool = False,
+           start=()) -> np.ndarray:
+    """Max-gain greedy multi-cover (thesis Alg. 3), completing ``start`` (views taken first, e.g.
+    a cover of some of the patches). When nothing adds coverage before the target is met it
+    raises StageError, or returns what it has with ``stop_when_stuck``."""
     state = CoverState(visibility, target)
+    for c in start:
+        state.add(int(c))
     while not state.met:
         pick, gain = state.best()
         if gain <= 0:

@@ -101,18 +101,26 @@ def new_highs() -> highspy.Highs:
     return h
 
 
-def lp_relaxation(lp: highspy.HighsLp, time_limit_s: float) -> tuple[float | None, np.ndarray | None]:
-    """(optimum, column values) of the LP relaxation (x in [0, 1]); (None, None) when it does not
-    finish in time."""
+LP_METHOD = "choose"
+"""HiGHS's LP method for the relaxation (its default: dual simplex here). Measured after
+cover_reduce on five Table 3.3 dilation instances (load ~9-10): simplex 4.9 / 1.4 / 2.7 / 4.3 /
+7.2 s, interior point with crossover 3.9 / 2.6 / 2.5 / 8.2 / 3.0 s: neither is the faster."""
+
+
+def lp_relaxation(lp: highspy.HighsLp, time_limit_s: float) -> tuple[float | None, np.ndarray | None, np.ndarray | None]:
+    """(optimum, column values, row duals) of the LP relaxation (x in [0, 1]); (None, None, None)
+    when it does not finish in time."""
     h = new_highs()
     h.setOptionValue("time_limit", float(time_limit_s))
     h.setOptionValue("threads", 1)
     h.setOptionValue("solve_relaxation", True)
+    h.setOptionValue("solver", LP_METHOD)
     h.passModel(lp)
     h.run()
     if h.modelStatusToString(h.getModelStatus()) != "Optimal":
-        return None, None
-    return float(h.getInfo().objective_function_value), np.asarray(h.getSolution().col_value)
+        return None, None, None
+    sol = h.getSolution()
+    return float(h.getInfo().objective_function_value), np.asarray(sol.col_value), np.asarray(sol.row_dual)
 
 
 def run_mip(lp, n_x: int, warm: np.ndarray | None, time_limit_s: float, ipm_root: bool = False,

@@ -14,23 +14,27 @@ from vcpp.options import Annotated, Gt, Options
 from vcpp.stages.base import StageBase, StageContext, Uses
 from vcpp.stages.solver import CoverProblem, Selection
 
-from vcpp_algorithms.multicover import CoverState, CoverTarget, as_csr
+from vcpp_algorithms.multicover import CoverState, CoverTarget, as_csr, greedy
 from vcpp_viewplan import row_generation
 from vcpp_viewplan.cover_moves import CoverMoves
+from vcpp_viewplan.cover_reduce import Reduced, reduce_cover
 from vcpp_viewplan.highs_cover import cover_model, lp_relaxation, run_mip
 from vcpp_viewplan.warm import GREEDY_USE, greedy_start
 
 
 @dataclass
 class RoundedCover:
-    """The best cover found, the LP bound (ceil of the relaxation, 0 if it did not finish) and
-    the LP values (zeros then)."""
+    """The best cover found (original candidate indices), the LP bound (ceil of the relaxation,
+    0 if it did not finish), the patches whose LP duals are positive (columns of the reduced
+    model, None without an LP) and the reduced model it worked on (``cover_reduce``)."""
 
     chosen: np.ndarray
     lp_bound: float
     lp_value: float | None
     rounds: int
     from_greedy: bool
+    binding: np.ndarray | None = None
+    reduced: Reduced | None = None
 
 
 SUPPORT_MIN = 0.05
@@ -40,8 +44,26 @@ RESTRICTED_SHARE = 0.7
 
 
 def lp_round(vis: sp.csr_matrix, target: CoverTarget, start: np.ndarray, time_limit_s: float,
-             rng: np.random.Generator, *, lp_time_share: float = 0.5) -> RoundedCover:
-    """Improve the cover ``start`` (e.g. greedy's) within ``time_limit_s``: solve the LP relaxation
+             rng: np.random.Generator, *, lp_time_share: float = 0.8) -> RoundedCover:
+    """Improve the cover ``start`` (e.g. greedy's) within ``time_limit_s``: drop dominated
+    candidates and patches (``cover_reduce``), then search the reduced model (``search``); the
+    answer is never larger than ``start``."""
+    t0 = time.perf_counter()
+    red = reduce_cover(vis, target)
+    left = time_limit_s - (time.perf_counter() - t0)
+    out = search(red.vis, red.target, greedy(red.vis, red.target), max(left, 0.1), rng, lp_time_share=lp_time_share)
+    out.reduced = red
+    chosen = red.cols[out.chosen]
+    if len(chosen) < len(start) and target.met(vis, chosen):
+        out.chosen = chosen
+    else:
+        out.chosen, out.from_greedy = np.asarray(start, int), True
+    return out
+
+
+def search(vis: sp.csr_matrix, target: CoverTarget, start: np.ndarray, time_limit_s: float,
+           rng: np.random.Generator, *, lp_time_share: float = 0.8) -> RoundedCover:
+    """Improve the cover ``start`` within ``time_limit_s``: solve the LP relaxation
     (x in [0, 1]); solve the MIP restricted to the candidates the LP uses (value above
     SUPPORT_MIN) and the start's (a few hundred columns instead of thousands: HiGHS closes it in
     about a second where the full MIP takes tens, measured on Table 3.3's cells); then repeatedly
@@ -51,7 +73,7 @@ def lp_round(vis: sp.csr_matrix, target: CoverTarget, start: np.ndarray, time_li
     clock = time.perf_counter
     t0 = clock()
     deadline = t0 + time_limit_s
-    lp_value, x = relaxation(vis, target, lp_time_share * time_limit_s)
+    lp_value, x, binding = relaxation(vis, target, lp_time_share * time_limit_s)
     bound = float(np.ceil(lp_value - 1e-6)) if lp_value is not None else 0.0
     weight = np.zeros(vis.shape[0]) if x is None else x[:vis.shape[0]]
     best = CoverMoves(vis, target, start, weight)
@@ -72,25 +94,34 @@ def lp_round(vis: sp.csr_matrix, target: CoverTarget, start: np.ndarray, time_li
         if x is None and rounds >= 3:  # without LP values further rounds only redo greedy
             break
     return RoundedCover(chosen=np.array(best.chosen, int), lp_bound=bound, lp_value=lp_value,
-                        rounds=rounds, from_greedy=from_greedy)
+                        rounds=rounds, from_greedy=from_greedy, binding=binding)
 
 
-def relaxation(vis, target, time_limit_s: float) -> tuple[float | None, np.ndarray | None]:
-    """(LP optimum, candidate values) of the relaxation, by row generation for dense full covers. When
-    time ends first: (the last row subset's optimum, a valid bound, and None)."""
+DUAL_MIN = 1e-7
+"""Row dual above which a patch counts as binding in the LP (starts the ILP's row subset)."""
+
+
+def relaxation(vis, target, time_limit_s: float) -> tuple[float | None, np.ndarray | None, np.ndarray | None]:
+    """(LP optimum, candidate values, binding patches) of the relaxation, by row generation for
+    dense full covers. When time ends first: (the last row subset's optimum, a valid bound, and
+    None, None)."""
     if not row_generation.worth(vis, target):
-        value, x = lp_relaxation(cover_model(vis, target), time_limit_s)
-        return value, None if x is None else x[:vis.shape[0]]
-    best = {"value": None}
+        value, x, dual = lp_relaxation(cover_model(vis, target), time_limit_s)
+        if x is None:
+            return value, None, None
+        rows = np.flatnonzero(target.seeable)
+        return value, x[:vis.shape[0]], rows[dual[:len(rows)] > DUAL_MIN]
+    best = {"value": None, "binding": None}
 
     def solve(sub, seconds):
-        value, x = lp_relaxation(cover_model(vis, sub), seconds)
+        value, x, dual = lp_relaxation(cover_model(vis, sub), seconds)
         if value is not None:
-            best["value"] = value
+            rows = np.flatnonzero(sub.seeable)
+            best.update(value=value, binding=rows[dual[:len(rows)] > DUAL_MIN])
         return x
 
     x, _, _, complete = row_generation.generate(vis, target, solve, time_limit_s)
-    return best["value"], x if complete else None
+    return (best["value"], x, best["binding"]) if complete else (best["value"], None, None)
 
 
 def restricted_cover(vis, target, weight, incumbent, time_limit_s: float) -> np.ndarray | None:

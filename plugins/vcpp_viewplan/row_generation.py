@@ -36,21 +36,32 @@ def worth(vis: sp.csr_matrix, target: CoverTarget) -> bool:
 
 
 def subset_target(target: CoverTarget, rows: np.ndarray) -> CoverTarget:
+    """The requirement on the patches ``rows`` only: all of them for a full cover; for delta < 1
+    as many as the patches left out cannot make up (a relaxation either way)."""
     mask = np.zeros_like(target.seeable)
     mask[rows] = True
-    return dataclasses.replace(target, seeable=mask, needed=len(rows))
+    mask &= target.seeable
+    outside = int(target.seeable.sum()) - int(mask.sum())
+    return dataclasses.replace(target, seeable=mask, needed=max(0, target.needed - outside))
 
 
 def generate(vis: sp.csr_matrix, target: CoverTarget, solve: Callable[[CoverTarget, float], np.ndarray | None],
-             time_limit_s: float) -> tuple[np.ndarray | None, CoverTarget, int, bool]:
-    """Run ``solve(sub_target, seconds) -> x`` (candidate values, or None if it gave up) on growing
-    row subsets until x meets every seeable patch (x may be fractional: rows checked on A x).
-    Returns (last x, last sub-target, rounds, complete: x meets every row)."""
+             time_limit_s: float, first_rows: np.ndarray | None = None, add_rows: int = ADD_ROWS,
+             ) -> tuple[np.ndarray | None, CoverTarget, int, bool]:
+    """Run ``solve(sub_target, seconds) -> x`` (candidate values, or None to stop) on growing row
+    subsets until x meets the target (x may be fractional: rows checked on A x). The first
+    subset: ``first_rows`` (e.g. the patches whose LP duals are positive), else the FIRST_ROWS
+    patches the fewest candidates see. Returns (last x, last sub-target, rounds, complete: x
+    meets the target). At most ``add_rows`` patches join per round, the most violated (then the
+    fewest viewers) first."""
     deadline = time.perf_counter() + time_limit_s
     csc = vis.tocsc()
     viewers = np.diff(csc.indptr)
     seeable = np.flatnonzero(target.seeable)
-    rows = seeable[np.argsort(viewers[seeable], kind="stable")[:FIRST_ROWS]]
+    if first_rows is None or len(first_rows) == 0:
+        rows = seeable[np.argsort(viewers[seeable], kind="stable")[:FIRST_ROWS]]
+    else:
+        rows = np.intersect1d(first_rows, seeable)
     x, sub, rounds = None, subset_target(target, rows), 0
     while True:
         left = deadline - time.perf_counter()
@@ -63,7 +74,10 @@ def generate(vis: sp.csr_matrix, target: CoverTarget, solve: Callable[[CoverTarg
             return None, sub, rounds, False
         seen = np.asarray(vis.T @ np.asarray(x, float)).ravel()
         short = seeable[seen[seeable] < target.gamma - 1e-6]
-        if len(short) == 0:
+        if len(seeable) - len(short) >= target.needed:
             return x, sub, rounds, True
-        worst = short[np.argsort(seen[short], kind="stable")[:ADD_ROWS]]
+        short = np.setdiff1d(short, rows)  # (a partial cover may leave some of its rows short)
+        if len(short) == 0:
+            return x, sub, rounds, False
+        worst = short[np.lexsort((viewers[short], seen[short]))[:add_rows]]
         rows = np.union1d(rows, worst)

@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+import scipy.sparse as sp
 
 from vcpp.model.plan import Coverage
 from vcpp.model.requirement import Requirement
@@ -101,3 +102,35 @@ def test_optimal_reported_only_when_it_is_and_never_above_greedy(kit, plugins, l
         if sel.status == "optimal":
             assert len(sel.chosen) == best
         assert ((vis[sel.chosen].sum(axis=0) >= gamma).sum()) >= needed
+
+
+def test_lazy_rows_prove_the_brute_force_optimum(kit):
+    """Row generation on the MIP: starting from a few patches, the bound it proves never exceeds the
+    brute-force optimum and, given time, reaches it (status optimal, cover of that size)."""
+    from vcpp_algorithms.multicover import CoverTarget, as_csr, greedy
+    from vcpp_viewplan.ilp_solver import lazy_mip
+
+    rng = np.random.default_rng(7)
+    for trial in range(6):
+        dense = rng.random((12, 30)) < 0.2
+        gamma, ratio = (1, 1.0) if trial % 2 else (2, 0.9)
+        vis = as_csr(sp.csr_matrix(dense))
+        target = CoverTarget.of(vis, Requirement(multiplicity=gamma, ratio=ratio))
+        best = kit.brute_force_min(dense, gamma, target.needed)
+        start = greedy(vis, target)
+        found, bound, info = lazy_mip(vis, target, len(start), np.flatnonzero(target.seeable)[:3], 20.0)
+        n = len(start) if found is None else len(found)
+        assert bound <= best <= n
+        assert found is None or (target.met(vis, found) and len(found) < len(start))
+        assert info["ended"] == "proved" and n == best, (trial, info, bound, best, n)
+
+
+def test_never_larger_than_the_heuristic_it_ran(kit, plugins):
+    """The answer is the smallest cover the solve saw: never above its own lp-round cover."""
+    rng = np.random.default_rng(3)
+    vis = kit.banded(300, 400, rng, 20, 60)
+    prob = kit.problem(vis, Requirement(multiplicity=2, ratio=0.97))
+    sel = IlpSolver(IlpSolver.Options(time_limit_s=1.0)).solve(prob, kit.ctx())
+    greedy_n = len(plugins.solvers.get("greedy")().solve(prob, kit.ctx()).chosen)
+    assert len(sel.chosen) <= sel.info["heuristic_n"] <= greedy_n
+    assert sel.lower_bound <= len(sel.chosen)

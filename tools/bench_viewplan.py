@@ -95,7 +95,7 @@ def run_cell(scene, patches, camera, req, sampler, solver_specs, platform_opts, 
         cands, vis, t_sample, t_vis = sample_instance(scene, patches, camera, req, sampler, platform_opts, seed)
         if cache is not None:
             save_instance(cache, cands, vis, t_sample, t_vis)
-    out = {"candidates": len(cands), "sampler_s": t_sample, "visibility_s": t_vis,
+    out = {"candidates": len(cands), "sampler_s": t_sample, "visibility_s": t_vis, "load_start": os.getloadavg()[0],
            "seeable": float(Coverage.of(vis, np.arange(len(cands)), req).covered_ratio), "solvers": {}}
     for label, (sname, sopts) in solver_specs.items():
         t, cpu = time.perf_counter(), time.process_time()
@@ -106,8 +106,14 @@ def run_cell(scene, patches, camera, req, sampler, solver_specs, platform_opts, 
             "n": len(sel.chosen), "delta": cov.covered_ratio, "met": bool(cov.met),
             "status": sel.status, "lb": sel.lower_bound, "time_s": time.perf_counter() - t,
             "cpu_s": time.process_time() - cpu, "load_1min": os.getloadavg()[0],
-            "components": sel.info.get("components")}
+            "components": sel.info.get("components"), "limit_s": sopts.get("time_limit_s"),
+            **{k: sel.info[k] for k in INFO_KEYS if k in sel.info}}
+    out["load_end"] = os.getloadavg()[0]
     return out
+
+
+INFO_KEYS = ("lp_value", "heuristic_n", "reduced_to", "ended", "rounds")
+"""Solver info fields kept in the records (the ILP's LP value, its heuristic's cover, ...)."""
 
 
 def sample_instance(scene, patches, camera, req, sampler, platform_opts, seed):
@@ -209,7 +215,7 @@ def cells(table: str, quick: bool):
                 yield (f"{building} gamma {gamma}", scene, pts, camera_k(75, (1.0, 50.0)),
                        Requirement(multiplicity=gamma, ratio=0.995), samplers,
                        {"connected-greedy": ("connected-greedy", conn),
-                        "connected-ilp": ("connected-ilp", {**conn, "time_limit_s": 5.0 if quick else 30.0}),
+                        "connected-ilp": ("connected-ilp", {**conn, "time_limit_s": 5.0 if quick else CONNECTED_ILP_S}),
                         "greedy": ("greedy", {})}, plat)
     else:
         raise SystemExit(f"unknown table {table!r} (3.3, 3.4, 4.9, 5.2)")
@@ -223,11 +229,27 @@ ILP_TIME_S = {"4.9": 5.0}
 sweep has 24 cells x 3 samplers x 10 seeds."""
 
 
+CONNECTED_ILP_S = 30.0
+"""Time limit of `connected-ilp` in Table 5.2's cells (``--connected-ilp-time`` overrides)."""
+
 LP_ROUND_S = 10.0
 """Time limit of the `lp-round` heuristic in every cell."""
 
 
-def run_table(table, seeds, quick, ilp_time, log, done=frozenset(), instances_dir=None, solvers_only=None):
+FAST_CELLS_S = {("3.3", "(50, 90)", "dilation"): 10.0, ("3.3", "(50, 80)", "dilation"): 10.0,
+                ("3.3", "(100, 80)", "dilation"): 10.0}
+"""ILP time limit on the three cells where #15 asks for a near-optimal cover within 10 s."""
+
+OFFLINE_S = 240.0
+"""Time limit of the offline `ilp-offline` runs (``--offline``): a proof of the optimum (or a better
+bound) for the runs the timed solvers left unproved; its cover is never counted as a vcpp cover."""
+
+OFFLINE = ("ilp-offline",)
+"""Solver labels whose covers are bounds evidence only (longer than the per-instance budget)."""
+
+
+def run_table(table, seeds, quick, ilp_time, log, done=frozenset(), instances_dir=None, solvers_only=None,
+              offline=None):
     """Seed-major: every cell and sampler gets seed 0 before any gets seed 1, so a run cut short
     still covers the whole design. Sampler instances persist across seeds (their voxel grids and
     medial object do not depend on the seed; results are the same as with fresh instances)."""
@@ -237,16 +259,21 @@ def run_table(table, seeds, quick, ilp_time, log, done=frozenset(), instances_di
     for seed in (range(seeds) if isinstance(seeds, int) else seeds):
         for label, scene, pts, cam, req, samplers, solvers, plat in grid:
             with_ilp = {**solvers, "lp-round": ("lp-round", {"time_limit_s": LP_ROUND_S}),
-                        "ilp": ("ilp", {"time_limit_s": ilp_time})}
+                        "ilp": ("ilp", {"time_limit_s": ilp_time}),
+                        "ilp-offline": ("ilp", {"time_limit_s": OFFLINE_S})}
             for sname, (kind, opts) in samplers.items():
                 if (table, label, sname, seed) in done:
                     continue
+                if offline is not None and (table, label, sname, seed) not in offline:
+                    continue
+                limit = ilp_time if quick else min(ilp_time, FAST_CELLS_S.get((table, label, sname), ilp_time))
+                with_ilp["ilp"] = ("ilp", {"time_limit_s": limit})
                 if (label, sname) not in instances:
                     instances[label, sname] = stage("samplers", kind, opts)
                 specs = with_ilp if solvers_only is None else {k: v for k, v in with_ilp.items() if k in solvers_only}
                 cache = None if instances_dir is None else Path(instances_dir) / instance_name(table, label, sname, seed, quick)
                 r = run_cell(scene, pts, cam, req, instances[label, sname], specs, plat, seed, cache)
-                r.update(table=table, cell=label, sampler=sname, seed=seed, patches=len(pts), ilp_limit_s=ilp_time)
+                r.update(table=table, cell=label, sampler=sname, seed=seed, patches=len(pts), ilp_limit_s=limit)
                 results.append(r)
                 log.write(json.dumps(r) + "\n")
                 log.flush()
@@ -254,6 +281,35 @@ def run_table(table, seeds, quick, ilp_time, log, done=frozenset(), instances_di
                 print(f"[{table}] {label} {sname} seed {seed}: {r['candidates']} cands, {brief}",
                       file=sys.stderr, flush=True)
     return results
+
+
+def read_records(path: Path) -> list[dict]:
+    return [json.loads(line) for line in Path(path).read_text().splitlines() if line.strip()]
+
+
+def merge_records(files: list[list[dict]]) -> list[dict]:
+    """One run per (table, cell, sampler, seed): the first file's fields, every file's solvers
+    (a later file's solver of the same name replaces an earlier one); in the first file's order."""
+    merged: dict = {}
+    for records in files:
+        for r in records:
+            key = (r["table"], r["cell"], r["sampler"], r["seed"])
+            if key in merged:
+                merged[key]["solvers"].update(r["solvers"])
+                merged[key].setdefault("loads", []).append([r.get("load_start"), r.get("load_end")])
+            else:
+                merged[key] = {**r, "solvers": dict(r["solvers"])}
+    return list(merged.values())
+
+
+def unproved(records: list[dict]) -> set:
+    """Keys of the runs whose best timed cover no timed solver proved optimal."""
+    out = set()
+    for r in records:
+        solvers = [k for k in r["solvers"] if not k.startswith("connected") and k not in OFFLINE]
+        if r["table"] != "4.9" and not _run_optimum(r, solvers)["proved"]:
+            out.add((r["table"], r["cell"], r["sampler"], r["seed"]))
+    return out
 
 
 def instance_name(table, cell, sampler, seed, quick) -> str:
@@ -450,14 +506,16 @@ def optimum_table(results) -> str:
                 stats = [_run_optimum(g, solvers) for g in group]
                 proved = sum(st["proved"] for st in stats)
                 bound_only = sum(st["b"] is not None and not st["proved"] for st in stats)
-                row = [cell, f"{sampler} ({len(group)})", f"{proved} / {bound_only} / {len(group) - proved - bound_only}",
+                offline = sum(st["offline"] for st in stats)
+                row = [cell, f"{sampler} ({len(group)})", f"{proved} / {bound_only} / {len(group) - proved - bound_only}"
+                       + (f" ({offline} offline)" if offline else ""),
                        ms([st["b"] for st in stats]), ms([st["best"] for st in stats]),
                        f"**{ms([_excess(st['best'], st['b']) for st in stats])}**"]
                 for s in solvers:
                     sel = [g["solvers"].get(s) for g in group]
                     row.append(f"{ms([v['n'] if v and _covers(v, g) else None for v, g in zip(sel, group)])} / "
                                f"{ms([_excess(v['n'], st['b']) if v and _covers(v, g) else None for v, g, st in zip(sel, group, stats)])} / "
-                               f"{np.median([v['time_s'] for v in sel if v]):.1f}")
+                               f"{_median([v['time_s'] for v in sel if v])}")
                 lines.append("| " + " | ".join(row) + " |")
     return "\n".join(lines + optimum_footer(results)) + "\n"
 
@@ -512,12 +570,20 @@ def write_block(path: Path, name: str, text: str) -> None:
 
 
 def _run_optimum(run, solvers) -> dict:
-    """Best cover n over ``solvers`` (those that met the requirement), best bound b, proved."""
-    sels = [run["solvers"][s] for s in solvers if s in run["solvers"]]
-    best = min((v["n"] for v in sels if _covers(v, run)), default=None)
-    bounds = [v["lb"] for v in sels if v.get("lb") is not None and v["lb"] > 0]
-    b = max(bounds) if bounds else None
-    return {"best": best, "b": b, "proved": b is not None and best is not None and best <= b}
+    """Best cover n over the timed ``solvers`` (those that met the requirement; OFFLINE ones
+    excluded), best bound b over all of them, proved (the best timed cover reaches b), and
+    offline (b came from an OFFLINE run only)."""
+    sels = {s: run["solvers"][s] for s in solvers if s in run["solvers"]}
+    best = min((v["n"] for s, v in sels.items() if s not in OFFLINE and _covers(v, run)), default=None)
+    bounds = {s: v["lb"] for s, v in sels.items() if v.get("lb") is not None and v["lb"] > 0}
+    b = max(bounds.values()) if bounds else None
+    timed = max((v for s, v in bounds.items() if s not in OFFLINE), default=None)
+    return {"best": best, "b": b, "proved": b is not None and best is not None and best <= b,
+            "offline": b is not None and (timed is None or timed < b)}
+
+
+def _median(values) -> str:
+    return f"{np.median(values):.1f}" if values else "-"
 
 
 def _excess(n, b):
@@ -564,6 +630,7 @@ def main(argv=None) -> int:
     ap.add_argument("--seeds", type=int, default=None, help="seeds per cell (default 10)")
     ap.add_argument("--quick", action="store_true", help="smaller scenes and candidate sets, 2 seeds")
     ap.add_argument("--ilp-time", type=float, default=None, help="ILP time limit per solve (s)")
+    ap.add_argument("--connected-ilp-time", type=float, default=None, help="connected-ilp time limit (s)")
     ap.add_argument("--json", type=Path, default=Path("/tmp/bench_viewplan.jsonl"))
     ap.add_argument("--markdown", type=Path, default=None)
     ap.add_argument("--resume", action="store_true", help="keep the runs already in --json, do the rest")
@@ -575,13 +642,26 @@ def main(argv=None) -> int:
                     help="summarise as excess over the proven optimum / best bound per cell")
     ap.add_argument("--into", type=Path, default=None,
                     help=f"with --optimum: write the tables into this file's {OPTIMUM_BLOCK} block (BENCHMARKS.md)")
+    ap.add_argument("--merge", type=Path, nargs="+", default=None,
+                    help="write to --json one line per run with the solvers of all these record files")
+    ap.add_argument("--offline", type=Path, default=None,
+                    help=f"run `ilp-offline` ({OFFLINE_S:g} s) on the runs of this record no timed solver proved")
+    ap.add_argument("--seed-list", default=None, help="comma-separated seeds (instead of --seeds)")
     ap.add_argument("--interleave", action="store_true", help="every table's seed s before any seed s + 1")
     ap.add_argument("--decoder", action="store_true", help="only time RKGA generations (2,000 x 3,000 x 2,500)")
     args = ap.parse_args(argv)
+    if args.connected_ilp_time is not None:
+        global CONNECTED_ILP_S
+        CONNECTED_ILP_S = args.connected_ilp_time
     if args.decoder:
         print(decoder_speed())
         return 0
-    if args.summarise:
+    if args.merge:
+        results = merge_records([read_records(f) for f in args.merge])
+        from vcpp.atomic import atomic_open
+        with atomic_open(args.json) as fh:
+            fh.write("".join(json.dumps(r) + "\n" for r in results))
+    elif args.summarise:
         results = [json.loads(line) for f in args.summarise for line in f.read_text().splitlines() if line.strip()]
     else:
         default_ilp = args.ilp_time or (5.0 if args.quick else 30.0)
@@ -591,13 +671,17 @@ def main(argv=None) -> int:
         done = frozenset((r["table"], r["cell"], r["sampler"], r["seed"]) for r in results)
         with args.json.open("a" if args.resume else "w") as log:
             seeds = min(args.seeds or 10, 2) if args.quick else (args.seeds or 10)
+            if args.seed_list:
+                seeds = [int(x) for x in args.seed_list.split(",")]
+            offline = None if args.offline is None else unproved(read_records(args.offline))
             tables = [t.strip() for t in args.tables.split(",")]
             # --interleave: seed-major across tables too, so a run cut short covers every table
-            plan = [(t, [s]) for s in range(seeds) for t in tables] if args.interleave else [(t, seeds) for t in tables]
+            seed_list = list(range(seeds)) if isinstance(seeds, int) else seeds
+            plan = [(t, [s]) for s in seed_list for t in tables] if args.interleave else [(t, seeds) for t in tables]
             only = None if args.solvers is None else {x.strip() for x in args.solvers.split(",") if x.strip()}
             for table, which in plan:
                 ilp_time = args.ilp_time or (default_ilp if args.quick else ILP_TIME_S.get(table, default_ilp))
-                results += run_table(table, which, args.quick, ilp_time, log, done, args.instances, only)
+                results += run_table(table, which, args.quick, ilp_time, log, done, args.instances, only, offline)
     text = optimum_table(results) if args.optimum else summarise(results)
     print(text)
     if args.markdown:

@@ -33,3 +33,20 @@ def test_write_block_replaces_only_the_block(tmp_path):
     with pytest.raises(SystemExit, match="t:begin"):
         bench_viewplan.write_block(doc, "t", "x")
     assert doc.read_text() == "no markers\n"
+
+
+def test_merge_unites_the_passes_per_run_and_offline_covers_do_not_count():
+    import bench_viewplan
+
+    run = {"table": "3.3", "cell": "(50, 90)", "sampler": "dilation", "seed": 0, "patches": 10, "seeable": 1.0}
+    a = [{**run, "solvers": {"greedy": {"n": 12, "met": True, "lb": None, "delta": 1.0}}},
+         {**run, "seed": 1, "solvers": {"greedy": {"n": 9, "met": True, "lb": None, "delta": 1.0}}}]
+    b = [{**run, "solvers": {"ilp": {"n": 11, "met": True, "lb": 9.0, "delta": 1.0},
+                             "ilp-offline": {"n": 10, "met": True, "lb": 10.0, "delta": 1.0}}}]
+    merged = bench_viewplan.merge_records([a, b])
+    assert [r["seed"] for r in merged] == [0, 1]
+    assert set(merged[0]["solvers"]) == {"greedy", "ilp", "ilp-offline"}
+    st = bench_viewplan._run_optimum(merged[0], list(merged[0]["solvers"]))
+    # the best timed cover is ilp's 11 (the offline 10 is a bound only), the bound the offline 10
+    assert st == {"best": 11, "b": 10.0, "proved": False, "offline": True}
+    assert bench_viewplan.unproved(merged) == {("3.3", "(50, 90)", "dilation", 0), ("3.3", "(50, 90)", "dilation", 1)}

@@ -25,7 +25,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-DEFAULT_THESIS = ROOT.parent / "shared" / "seed" / "000_6106fae0c33a0352.txt"
+# ../shared/seed/ beside the checkout; a worktree one level further down finds the same file
+DEFAULT_THESIS = next((d / "shared" / "seed" / "000_6106fae0c33a0352.txt" for d in ROOT.parents
+                       if (d / "shared" / "seed" / "000_6106fae0c33a0352.txt").is_file()),
+                      ROOT.parent / "shared" / "seed" / "000_6106fae0c33a0352.txt")
 NUMBER = re.compile(r"(?<![\w.])(\d{1,3}(?:,\d{3})+|\d+(?:\.\d+)?)(?![\w])")
 QUOTE_NUMBER = re.compile(r"(?<![\d.,])(\d{1,3}(?:,\d{3})+|\d+(?:\.\d+)?)(?![\d])")  # the thesis writes units on: 0.41m
 REFERENCE_WORD = re.compile(

@@ -34,7 +34,10 @@ SOURCES = {  # experiment -> raw record files (JSON lines or JSON), relative to 
     # Tables 3.3, 3.4 and 5.2 on the real-surface patches (issue 13), in two passes on the same
     # cached instances: the thesis's methods, then the exact solvers; runs are united per
     # (table, cell, sampler, seed), so a solver of either pass is one entry of the same run
-    "viewplan": ["viewplan/optimum_surface.jsonl"],  # until the 10-seed pass files land
+    # (pass A: the thesis's methods and connected covers; pass B: lp-round and ilp; the 1-seed
+    # optimum_surface.jsonl until either lands)
+    "viewplan": [n for n in ("viewplan/tables_surface_methods.jsonl", "viewplan/tables_surface_solvers.jsonl")
+                 if (RESULTS / n).exists()] or ["viewplan/optimum_surface.jsonl"],
     # the same tables on the patches before commit 309e06c (remeshed, 20-35 % fewer than asked)
     "viewplan_old": ["viewplan/table_3_3.jsonl", "viewplan/table_3_4.jsonl", "viewplan/table_5_2.jsonl"],
     "fig49": ["viewplan/fig_4_9_surface.jsonl"],
@@ -192,14 +195,40 @@ def _cell_mean(runs: list[dict], sampler: str, solver: str) -> tuple[float, floa
 
 
 def _best(runs: list[dict], delta_pct: float, sampler: str | None = None) -> tuple[float, str]:
-    """vcpp's best method on the cell: least mean n among (sampler, solver) pairs reaching delta_pct."""
+    """vcpp's best method on the cell: least mean n among (sampler, solver) pairs reaching delta_pct;
+    the label says over how many of the cell's seeds, when fewer than all (a partial record)."""
     pairs = sorted({(r["sampler"], s) for r in runs for s in r["solvers"] if sampler in (None, r["sampler"])})
+    seeds = len({r["seed"] for r in runs})
     scored = []
     for smp, sol in pairs:
-        n, d, _ = _cell_mean(runs, smp, sol)
+        n, d, k = _cell_mean(runs, smp, sol)
         if n == n and d >= delta_pct - 0.05:
-            scored.append((n, f"{smp} + {sol}"))
+            scored.append((n, f"{smp} + {sol}" + (f", {k} of {seeds} seeds" if k < seeds else "")))
     return min(scored) if scored else (float("nan"), "–")
+
+
+def _seeds_note(cell_runs: list[dict]) -> str:
+    """'10 seeds', or '10 seeds (ilp on 3, lp-round on 3)' when some solver ran on fewer of them."""
+    seeds = {r["seed"] for r in cell_runs}
+    solvers = sorted({s for r in cell_runs for s in r["solvers"]})
+    fewer = [(s, len({r["seed"] for r in cell_runs if s in r["solvers"]})) for s in solvers]
+    fewer = [(s, k) for s, k in fewer if k < len(seeds)]
+    return f"{len(seeds)} seeds" + (" (" + ", ".join(f"{s} on {k}" for s, k in fewer) + ")" if fewer else "")
+
+
+def record_status(runs: list[dict], cells, seeds_asked: int = 10) -> str:
+    """How complete a table's record is: runs, seeds per (cell, sampler) and, per solver, how many of
+    the runs hold it, so a partial record reads as partial (nothing is averaged over missing seeds)."""
+    groups = {(r["cell"], r["sampler"]) for r in runs}
+    per_group = [len({r["seed"] for r in runs if (r["cell"], r["sampler"]) == g}) for g in groups]
+    solvers = sorted({s for r in runs for s in r["solvers"]})
+    have = {s: sum(1 for r in runs if s in r["solvers"]) for s in solvers}
+    full = len(set(cells)) * len({r["sampler"] for r in runs}) * seeds_asked  # the table's cells, run or not
+    parts = [f"{s} {have[s]}" for s in solvers]
+    return (f"Record: {len(runs)} runs of {len(groups)} (cell, sampler) pairs, {span(per_group)} seeds each "
+            f"({seeds_asked} asked: {'complete' if len(runs) == full else f'partial, {len(runs)} of {full} runs'}); "
+            f"runs per solver: {', '.join(parts)}. Means are over the runs a solver has; the seed counts beside "
+            "them say where that is fewer than the cell's.")
 
 
 def _ch3_runs(kind: str, table_no: str) -> list[dict]:
@@ -209,8 +238,7 @@ def _ch3_runs(kind: str, table_no: str) -> list[dict]:
 def _cell_setup(cell_runs: list[dict], samplers) -> str:
     """What this cell's instance is: patches, candidates per sampler and seeds, from the records."""
     cands = " / ".join(span([r["candidates"] for r in cell_runs if r["sampler"] == s]) for s in samplers)
-    return (f"{span([r['patches'] for r in cell_runs])} patches; candidates {cands}; "
-            f"{len({r['seed'] for r in cell_runs})} seeds")
+    return f"{span([r['patches'] for r in cell_runs])} patches; candidates {cands}; {_seeds_note(cell_runs)}"
 
 
 def chapter3_table(table_no: str, rows_thesis: dict, averages: list[float], differs: str) -> list[str]:
@@ -234,9 +262,12 @@ def chapter3_table(table_no: str, rows_thesis: dict, averages: list[float], diff
                      " / ".join(f"{fmt(n)} ({fmt(d)})" for n, d, _ in got),
                      f"{fmt(v_fewer[0])} / {fmt(v_fewer[1])}", f"{fmt(best_n)} ({best_how})",
                      _cell_setup(cell_runs, samplers)])
-    body.append([f"**mean of cells**; thesis sec. 3.3.2: sampling {averages[0]:g} / {averages[1]:g} % fewer than offset / SPH",
+    own = [[pct_fewer(t[0], t[i]) for t in rows_thesis.values()] for i in (2, 4)]
+    body.append([f"**mean of cells**; thesis sec. 3.3.2: sampling {averages[0]:g} / {averages[1]:g} % fewer than "
+                 f"offset / SPH (the mean over its table's cells is {fmt(mean(own[0]))} / {fmt(mean(own[1]))}, "
+                 f"single cells {span(own[0], 1)} / {span(own[1], 1)})",
                  "", "", f"{fmt(mean([f[0] for f in fewer]))} / {fmt(mean([f[1] for f in fewer]))}", "", ""])
-    return table(head, body) + ["", "What differs: " + differs + ". " + sources_line("viewplan")]
+    return table(head, body) + ["", record_status(runs, rows_thesis), "", "What differs: " + differs + ". " + sources_line("viewplan")]
 
 
 def table_3_3() -> list[str]:
@@ -272,10 +303,12 @@ def table_3_4() -> list[str]:
         body.append([cell, f"{t[0]:g} / {t[2]:g} / {t[4]:g}: {order(thesis_counts)}",
                      f"{order(greedy)}; {fmt(f[0])} / {fmt(f[1])}", f"{order(best)}; {fmt(fb[0])} / {fmt(fb[1])}",
                      fmt(100 * mean([r["seeable"] for r in g])), _cell_setup(g, tuple(names))])
-    body.append([f"**mean of cells**; thesis sec. 3.3.2: sampling {averages[0]:g} / {averages[1]:g} % fewer than offset / SPH",
+    own = [[pct_fewer(t[0], t[i]) for t in (v[:6], v[6:])] for i in (2, 4)]
+    body.append([f"**mean of cells**; thesis sec. 3.3.2: sampling {averages[0]:g} / {averages[1]:g} % fewer than "
+                 f"offset / SPH (the mean over its table's cells is {fmt(mean(own[0]))} / {fmt(mean(own[1]))})",
                  "", f"{fmt(mean([f[0] for f in fewer]))} / {fmt(mean([f[1] for f in fewer]))}",
                  f"{fmt(mean([f[0] for f in best_fewer]))} / {fmt(mean([f[1] for f in best_fewer]))}", "", ""])
-    return table(head, body) + ["", "\"vcpp best\" per sampler: the least mean n of any solver on that sampler's "
+    return table(head, body) + ["", record_status(runs, ("(5, 80)", "(5, 70)")), "", "\"vcpp best\" per sampler: the least mean n of any solver on that sampler's "
                                 "candidates. What differs: " + DIFFERS_3_4 + ". " + sources_line("viewplan")]
 
 
@@ -430,14 +463,14 @@ def table_5_2() -> list[str]:
                     key=lambda v: v if v == v else math.inf)
         body.append([label, str(gamma), f"{t_n:g}", fmt(cg), fmt(best), fmt(plain),
                      f"{span([r['patches'] for r in g])} patches; {span([r['candidates'] for r in g])} candidates; "
-                     f"{len({r['seed'] for r in g})} seeds"])
+                     f"{_seeds_note(g)}"])
     limits = sorted({r["solvers"]["connected-ilp"].get("time_limit_s", r.get("connected_ilp_limit_s"))
                      for r in runs if "connected-ilp" in r["solvers"]} - {None})
     limit = f" (connected-ilp {'/'.join(f'{x:g}' for x in limits)} s)" if limits else ""
     return table(["thesis building / vcpp stand-in", "gamma", "thesis Alg. 4 n", "vcpp connected-greedy n",
                   f"vcpp best connected n{limit}", "vcpp best plain cover n, not connected",
                   "what differs (this cell)"], body) + [
-        "", "What differs: our own 3-storey U- and L-blocks of about the same footprint size, not the two "
+        "", record_status(runs, [f"{b} gamma {g}" for b in ("u-block", "l-block") for g in (2, 3, 4)]), "", "What differs: our own 3-storey U- and L-blocks of about the same footprint size, not the two "
         "buildings (counts are not comparable, the growth with gamma is); candidates within 20 m of the "
         "building (the thesis: within the depth range of Table 5.1); our connected-greedy adds the shortest adjacency "
         "path when no neighbour adds coverage, where the thesis's Alg. 4 stops (the next table runs it as written). "
@@ -769,13 +802,36 @@ def arm_table(ref: str, what: str, case: str, stand_in: str) -> list[str]:
     body.append(["trials"] + [str(c["trials"]) if c else "not run" for c in cells])
     own = methods[-1][0]
     mine = [[pct_fewer(_arm_t(c, own), _arm_t(c, base)) for c in cells] for base, _ in methods[:2]]
+    stated, against, cells_thesis = thesis_reductions(ref)
+    t_ref = ARM_REDUCTIONS[ref][0]
+    head = ["method: thesis / vcpp T_avg s"] + [f"{size}{' ' + sp if sp else ''}" for size, sp in columns]
+    names = [label for _, label in methods[:2]]
+    return [f"**{ref}** ({stand_in}; vcpp case `{case}`):", ""] + table(head, body) + [
+        "", f"{methods[-1][1]} % less time than {names[0]} / {names[1]}: thesis "
+        f"{stated[against.index(0)]:g} / {stated[against.index(1)]:g} ({t_ref.split(' (')[0].lower()} states "
+        f"\"{stated[0]:g}% and {stated[1]:g}%\" without naming the baseline of each; paired here as the table's "
+        f"cells pair them); from the thesis's "
+        f"table, mean of its cells {fmt(mean(cells_thesis[0]))} / {fmt(mean(cells_thesis[1]))}, single cells "
+        f"{span(cells_thesis[0], 1)} / {span(cells_thesis[1], 1)}; vcpp, mean over the columns that ran, "
+        f"{fmt(mean(mine[0]))} / {fmt(mean(mine[1]))}."]
+
+
+def thesis_reductions(ref: str) -> tuple[list, tuple[int, int], list[list[float]]]:
+    """The two reductions the thesis states for a chapter 7/8 table, which baseline each is against
+    (the pairing whose values lie nearest the table's mean reduction over its cells: the text gives
+    none), and the table's per-cell reductions against each baseline (thesis values only)."""
+    fixed = ref.startswith("Table 7")
+    what = next(w for r, w, _, _ in ARM_TABLES if r == ref)
+    values = thesis(ref, what)
+    step, width = (9, 3) if fixed else (6, 1)  # T_avg of (method, column): Table 7.x rows hold T_avg, T_std, N_vp
+    cols = 3 if fixed else 6
+    t = [[float(values[step * k + width * c]) for c in range(cols)] for k in range(3)]
+    cells = [[pct_fewer(t[2][c], t[k][c]) for c in range(cols)] for k in (0, 1)]
     t_ref, t_what, (a, b) = ARM_REDUCTIONS[ref]
     stated = thesis(t_ref, t_what)[a:b]
-    head = ["method: thesis / vcpp T_avg s"] + [f"{size}{' ' + sp if sp else ''}" for size, sp in columns]
-    return [f"**{ref}** ({stand_in}; vcpp case `{case}`):", ""] + table(head, body) + [
-        "", f"{methods[-1][1]} % less time than {methods[0][1]} / {methods[1][1]}: thesis (average over "
-        f"its columns) {stated[0]:g} / {stated[1]:g}; vcpp (mean over the columns that ran) "
-        f"{fmt(mean(mine[0]))} / {fmt(mean(mine[1]))}."]
+    straight = abs(stated[0] - mean(cells[0])) + abs(stated[1] - mean(cells[1]))
+    crossed = abs(stated[0] - mean(cells[1])) + abs(stated[1] - mean(cells[0]))
+    return stated, ((0, 1) if straight <= crossed else (1, 0)), cells
 
 
 def arm_tables() -> list[str]:

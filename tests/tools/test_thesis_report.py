@@ -56,3 +56,24 @@ def test_stand_in_table_3_4_compares_no_counts():
         assert "<" in ours or "=" in ours
         assert ";" in ours and ours.split(";")[0].replace("sampling", "").replace("SPH", "").replace(
             "offset", "").strip(" <=") == ""
+
+
+def test_stated_reductions_are_paired_with_the_baselines_the_tables_give():
+    """Issue 20: sec. 8.4.2 gives its two reductions per object without naming the baseline of each;
+    against GTSP / TSP in that order they match the means over the table's cells (Table 8.2: 14.4 / 17.2),
+    the other way round they do not."""
+    stated, against, cells = report.thesis_reductions("Table 8.2")
+    assert (float(stated[0]), float(stated[1])) == (14.5, 17.2)
+    assert against == (1, 0)  # 14.5 against GTSP (the second baseline column), 17.2 against TSP
+    assert abs(report.mean(cells[1]) - 14.5) < 0.2 and abs(report.mean(cells[0]) - 17.2) < 0.1
+
+
+def test_hand_written_cell_ranges_are_the_thesis_tables():
+    """Issue 20: the ranges BENCHMARKS.md gives over the thesis's single cells (chapters 7 and 8) are
+    what the tables' values give, and say that they are cells, beside the stated reductions."""
+    text = " ".join((ROOT / "BENCHMARKS.md").read_text().split())
+    for tables, label in ((("Table 7.2", "Table 7.3"), "7.2/7.3"), (tuple(f"Table 8.{k}" for k in range(2, 6)), "8.2–8.5")):
+        cells = [c for t in tables for pair in report.thesis_reductions(t)[2] for c in pair]
+        stated = [float(v) for t in tables for v in report.thesis_reductions(t)[0]]
+        assert f"cells of Tables {label} span {min(cells):.1f}–{max(cells):.1f} %" in text, label
+        assert f"{min(stated):.1f}–{max(stated):.1f} % less" in text, label

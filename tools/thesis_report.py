@@ -339,7 +339,7 @@ def fig_4_9_and_4_10() -> list[str]:
     lines += ["", "Fig. 4.10, uncovered share of the patches (%), after the RKGA cover (the thesis's solver) / "
               "the ILP cover (vcpp's best) / not seen by any candidate (the thesis plots these and states medial "
               "\"consistently achieves less uncovered areas\"; it gives no numbers):", ""]
-    lines += fig.fig_4_10_table(rows)
+    lines += _with_differs(fig.fig_4_10_table(rows), rows)
     lines += ["", fig_4_9_reading(rows)]
     lines += ["", "What differs: sets 1-3 are real Helsinki blocks of the Fig. 4.8 bounding boxes, set 4 our "
               "podium-and-shaft stand-in; viewing angles 70/80/90 deg and delta 99 % are our choice (the "
@@ -348,6 +348,17 @@ def fig_4_9_and_4_10() -> list[str]:
     lines += ["", "The GA size: a few of the runs above repeated with the thesis's GA size (sec. 4.2.2), "
               "the same cells, candidates and seed:", ""] + ga_size_check()
     return lines
+
+
+def _with_differs(lines: list[str], rows: list[dict]) -> list[str]:
+    """A (fod, angle) table of bench_fig49 with a last column saying what differs on that row."""
+    out = [lines[0] + " what differs (this row) |", lines[1] + "---|"]
+    for line in lines[2:]:
+        fod, beta = (c.strip() for c in line.strip("|").split("|")[:2])
+        g = [r for r in rows if r["cell"].split("|")[1:3] == [fod, beta]]
+        out.append(line + f" {len(g)} runs, {len({r['seed'] for r in g})} seeds (thesis 10); delta 99 % and "
+                          f"beta {beta} deg our choice; RKGA 200 x 40 |")
+    return out
 
 
 def _more_or_fewer(pct: float) -> str:
@@ -431,9 +442,15 @@ def chapter4_runtime() -> list[str]:
         vis = float(np.median([r["visibility_s"] for r in g]))
         rk = float(np.median([r["solvers"]["rkga"]["time_s"] for r in g]))
         total = float(np.median([r["sampler_s"] + r["visibility_s"] + r["solvers"]["rkga"]["time_s"] for r in g]))
-        body.append([sampler, f"{low:g}-{high:g} min", f"{sample:.1f} / {vis:.1f} / {rk:.1f}", f"{total:.1f} s", str(len(g))])
+        best = float(np.median([r["sampler_s"] + r["visibility_s"] + r["solvers"]["ilp"]["time_s"] for r in g]))
+        body.append([sampler, f"{low:g}-{high:g} min", f"{sample:.1f} / {vis:.1f} / {rk:.1f}", f"{total:.1f} s",
+                     f"{best:.1f} s", str(len(g)),
+                     f"RKGA 200 x 40, stall 15 (thesis 2,000 x 240); {span([r['candidates'] for r in g])} candidates, "
+                     f"{span([r['patches'] for r in g])} patches; {len({r['seed'] for r in g})} seeds"])
     return table(["sampler", "thesis: one run (Core i7, 8 GB)",
-                  "vcpp median s: sampler / visibility / RKGA", "vcpp median s per run", "runs"], body) + [
+                  "vcpp median s: sampler / visibility / RKGA", "vcpp median s per run (RKGA)",
+                  f"vcpp best (ILP, {rows[0]['ilp_limit_s']:g} s limit): median s per run", "runs",
+                  "what differs (this row)"], body) + [
         "", "What differs: the GA is 200 x 40 (stall 15), not 2,000 x 240; 1,000-2,000 candidates; a shared "
         f"2-core machine ({loads(rows)} at the solves, so these seconds are an upper bound of an idle "
         "machine's). " + sources_line("fig49")]
@@ -715,17 +732,20 @@ def table_6_1() -> list[str]:
             best = [mean([r["ard"][key]["test_mm"][j] for r in runs]) for j in range(3)]
             held = mean([mean(r["thesis"][key]["held_out_mm"]) for r in runs])
             body.append([name, " / ".join(f"{v:g}" for v in t[3 * i:3 * i + 3]), " / ".join(fmt(v, 3) for v in ours),
-                         " / ".join(fmt(v, 3) for v in best), fmt(held, 3)])
+                         " / ".join(fmt(v, 3) for v in best), fmt(held, 3),
+                         f"simulated arm, our error model; {len(runs)} seed(s)"])
         gain = lambda grp, ref: pct_fewer(mean([mean(r[grp]["poe+gp"]["test_mm"]) for r in runs]),
                                           mean([mean(r[grp][ref]["test_mm"]) for r in runs]))
         reductions = thesis("Sec. 6.3.1 (Table 6.1)", "POE + GP with payload")
         body.append(["POE + GP with loading: % below base-tool / POE / POE + GP",
                      " / ".join(f"{v:g}" for v in reductions),
                      " / ".join(fmt(gain("thesis", k)) for k in ("base-tool", "poe", "poe+gp-nopayload")),
-                     " / ".join(fmt(gain("ard", k)) for k in ("base-tool", "poe", "poe+gp-nopayload")), ""])
+                     " / ".join(fmt(gain("ard", k)) for k in ("base-tool", "poe", "poe+gp-nopayload")), "",
+                     "vcpp: of the means over the three test sets"])
         lines += [f"Table 6.1, {label}, {len(runs)} seed(s):", ""]
         lines += table(["method", "thesis test error mm (sets 1 / 2 / 3)", "vcpp, eq. 6.5 kernel mm",
-                        "vcpp best (ARD kernel) mm", "vcpp, eq. 6.5 kernel, held-out payloads mm"], body) + [""]
+                        "vcpp best (ARD kernel) mm", "vcpp, eq. 6.5 kernel, held-out payloads mm",
+                        "what differs (this row)"], body) + [""]
     lines.append("What differs: a simulated 6-axis arm with our own error model (joint offsets, link errors, "
                  "payload compliance), not the thesis's simulator; the same payloads {1, 2.5, 3.5, 5, 7.5} kg, "
                  "300 training poses and three test sets of 100; held-out payloads 0 / 6 / 10 kg added. The "
@@ -767,6 +787,11 @@ def _arm_t(cell, solver: str) -> float:
     return s["T_avg"] if s else float("nan")
 
 
+def _ga(cell) -> str:
+    ga = cell.get("ga") or {}
+    return f"{ga['population']} x {ga['generations']}" if "population" in ga else "GA size not recorded"
+
+
 def _arm_best(cell) -> tuple[float, str]:
     """vcpp's best: least mean cycle time of any solver, on the thesis's clusters or the full IK set."""
     options = [(s["T_avg"], f"{name}{' (full IK)' if key == 'solvers_full_ik' else ''}")
@@ -799,7 +824,9 @@ def arm_table(ref: str, what: str, case: str, stand_in: str) -> list[str]:
             row.append(f"{t_val:g} / {fmt(_arm_t(cell, key), 2)}")
         body.append(row)
     body.append(["vcpp best (solver)"] + [f"{fmt(b, 2)} ({how})" for b, how in map(_arm_best, cells)])
-    body.append(["trials"] + [str(c["trials"]) if c else "not run" for c in cells])
+    body.append(["what differs (this cell): trials (thesis 10); vcpp GA; nodes (full IK)"] + [
+        f"{c['trials']}; {_ga(c)}; {c.get('nodes', '–')} ({c.get('nodes_full_ik', '–')})" if c else "not run"
+        for c in cells])
     own = methods[-1][0]
     mine = [[pct_fewer(_arm_t(c, own), _arm_t(c, base)) for c in cells] for base, _ in methods[:2]]
     stated, against, cells_thesis = thesis_reductions(ref)

@@ -77,3 +77,14 @@ def test_hand_written_cell_ranges_are_the_thesis_tables():
         stated = [float(v) for t in tables for v in report.thesis_reductions(t)[0]]
         assert f"cells of Tables {label} span {min(cells):.1f}–{max(cells):.1f} %" in text, label
         assert f"{min(stated):.1f}–{max(stated):.1f} % less" in text, label
+
+
+def test_a_partial_record_says_so_and_counts_seeds_per_solver():
+    """Issue 20 / the 10-seed passes: a solver that ran on fewer seeds is counted, not silently averaged."""
+    runs = [{"table": "3.3", "cell": "(50, 90)", "sampler": "dilation", "seed": k,
+             "solvers": {"greedy": {"n": 30, "delta": 1.0, "met": True},
+                         **({"ilp": {"n": 23, "delta": 1.0, "met": True}} if k < 2 else {})}} for k in range(4)]
+    status = report.record_status(runs, ["(50, 90)", "(50, 80)"])
+    assert "partial, 4 of 20 runs" in status and "greedy 4, ilp 2" in status
+    assert report._seeds_note(runs) == "4 seeds (ilp on 2)"
+    assert report._best(runs, 100.0) == (23.0, "dilation + ilp, 2 of 4 seeds")

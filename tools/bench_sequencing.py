@@ -173,7 +173,7 @@ def vs_lkh_case(plugins, solvers, log, label, mission, stages, scene, cands, vis
                "travel_s": sel.info["travel_s"], "lkh_reference_travel_s": ref,
                "excess_over_lkh_pct": 100.0 * (sel.info["travel_s"] - ref) / ref if ref > 0 else 0.0,
                "own_tour_travel_s": sel.info.get("own_tour_travel_s"), "final_tour": sel.info.get("final_tour"),
-               "mission_s": route.total_s, "sorties": len(route.extras.get("sorties", ())) if route.extras else 1,
+               "mission_s": route.total_s, "sorties": len(route.flight.sorties) if route.flight else 1,
                "solve_s": solve_s, "solve_cpu_s": cpu_s, "load_1min": __import__("os").getloadavg()[0]}
         rows.append(row)
         log.write(json.dumps(row) + "\n")

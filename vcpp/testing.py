@@ -316,7 +316,26 @@ def check_platform(cls: type, small: SmallProblem) -> Any:
         _fail("R5", cls, "durations are >= 0")
     if route.joint_cycle is not None:
         check_joint_cycle(cls, route)
+    if route.flight is not None:
+        check_flight(cls, route)
     return platform
+
+
+def check_flight(cls: type, route) -> None:
+    """R9: a flight's sorties split the route's visits in order, each from its home back to it,
+    and its limits are a clearance >= 0 and an altitude band."""
+    flight, n = route.flight, len(route.order)
+    spans = [tuple(int(v) for v in s.visits) for s in flight.sorties]
+    if n and (not spans or spans[0][0] != 0 or spans[-1][1] != n
+              or any(a[1] != b[0] for a, b in zip(spans, spans[1:]))):
+        _fail("R9.1", cls, f"flight: the sorties' visits {spans} must split 0..{n} in order")
+    for k, s in enumerate(flight.sorties, 1):
+        home = np.asarray(route.home_m if s.home_m is None else s.home_m, float)
+        if not (np.allclose(s.legs[0].points_m[0], home) and np.allclose(s.legs[-1].points_m[-1], home)):
+            _fail("R9.2", cls, f"flight: sortie {k} must start and end at its home {home.tolist()}")
+    lim = flight.limits
+    if not (lim.clearance_m >= 0 and lim.min_altitude_m <= lim.max_altitude_m):
+        _fail("R9.3", cls, "flight: clearance_m >= 0 and min_altitude_m <= max_altitude_m")
 
 
 def check_joint_cycle(cls: type, route) -> None:

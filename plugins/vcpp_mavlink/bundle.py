@@ -9,17 +9,18 @@ import numpy as np
 
 from vcpp.geo import LocalFrame
 from vcpp.model.plan import Plan
+from vcpp.stages import Flight, FlightLimits
 from vcpp.options import PLAIN_FILE_NAME, Annotated, Ge, Gt, Options
 from vcpp_mavlink.dialects import ItemSettings, sortie_items
-from vcpp_mavlink.flight import Sortie, extras_value, plan_frame
+from vcpp_mavlink.flight import Sortie, plan_frame
 from vcpp_mavlink.items import MissionItem
-from vcpp_mavlink.safety import SafetyLimits, SafetyReport, check_sorties, plan_limits, safe_sorties
+from vcpp_mavlink.safety import SafetyReport, check_sorties, plan_limits, safe_sorties
 
 
 @dataclass(frozen=True, kw_only=True)
 class FlightOptions(Options):
     """Options every flight exporter takes. Speeds, hold time and clearance default to the
-    platform's (``route.extras``); set them here to override."""
+    platform's (``route.flight``); set them here to override."""
 
     firmware: Literal["ardupilot", "px4"] = "ardupilot"
     """autopilot dialect of the mission items (ArduPilot Copter or PX4)"""
@@ -55,10 +56,10 @@ class FlightBundle:
     items: list[list[MissionItem]]
     settings: ItemSettings
     safety: SafetyReport
-    limits: SafetyLimits
+    limits: FlightLimits
     frame: LocalFrame
     options: FlightOptions
-    plan_extras: dict
+    flight: Flight | None  # the platform's, None when the plan's platform does not fly
 
     def name(self, sortie: Sortie, ext: str) -> str:
         fleet = len({s.vehicle for s in self.sorties}) > 1
@@ -87,13 +88,14 @@ class FlightBundle:
 def flight_bundle(plan: Plan, o: FlightOptions) -> FlightBundle:
     """Check the plan (UnsafePlanError when it fails) and build every sortie's items."""
     frame = plan_frame(plan)
+    flight = plan.route.flight
     sorties = safe_sorties(plan, o.clearance_m)
     limits = plan_limits(plan, o.clearance_m)
     settings = ItemSettings(
         firmware=o.firmware,
-        cruise_speed_m_s=_pick(o.cruise_speed_m_s, plan, "cruise_speed_m_s", 5.0),
-        yaw_rate_deg_s=_pick(o.yaw_rate_deg_s, plan, "yaw_rate_deg_s", 45.0),
-        hold_s=_pick(o.hold_s, plan, "hold_s", 1.0),
+        cruise_speed_m_s=_pick(o.cruise_speed_m_s, flight and flight.cruise_speed_m_s, 5.0),
+        yaw_rate_deg_s=_pick(o.yaw_rate_deg_s, flight and flight.yaw_rate_deg_s, 45.0),
+        hold_s=_pick(o.hold_s, flight and flight.hold_s, 1.0),
         acceptance_radius_m=o.acceptance_radius_m,
         gimbal=o.gimbal,
         shutter=o.shutter or ("digicam" if o.firmware == "ardupilot" else "image-capture"),
@@ -102,9 +104,9 @@ def flight_bundle(plan: Plan, o: FlightOptions) -> FlightBundle:
     items = [sortie_items(s, settings) for s in sorties]
     return FlightBundle(sorties=sorties, items=items, settings=settings,
                         safety=check_sorties(plan, sorties, limits), limits=limits, frame=frame, options=o,
-                        plan_extras={**{k: plan.route.extras.get(k) for k in ("battery_s", "battery_reserve")},
-                                     "separation_m": (plan.route.extras.get("fleet") or {}).get("separation_m")})
+                        flight=flight)
 
 
-def _pick(value, plan: Plan, key: str, default: float) -> float:
-    return float(value) if value is not None else float(extras_value(plan, key, default))
+def _pick(option: float | None, platform: float | None, default: float) -> float:
+    """The exporter's option, else the platform's setting, else ``default``."""
+    return float(next(v for v in (option, platform, default) if v is not None))

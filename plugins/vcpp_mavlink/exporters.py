@@ -102,12 +102,13 @@ class SummaryExporter(_FlightExporter):
     name: ClassVar[str] = "mission-summary"
 
     def write(self, bundle, out_dir):
-        extras = bundle.plan_extras
+        flight = bundle.flight
         doc = summary.summary_document(bundle.sorties, bundle.items, bundle.settings.firmware,
                                        bundle.safety, bundle.limits.clearance_m,
-                                       battery_s=extras.get("battery_s"), battery_reserve=extras.get("battery_reserve"),
+                                       battery_s=flight and flight.battery_s,
+                                       battery_reserve=flight and flight.battery_reserve,
                                        missions=[bundle.name(s, "")[:-1] for s in bundle.sorties],
-                                       separation_m=extras.get("separation_m"))
+                                       separation_m=flight and flight.separation_m)
         stem = f"{bundle.options.stem}_{bundle.options.firmware}"
         docs = [(f"{stem}_summary", doc)] + [(f"{stem}_vehicle{v}_summary", summary.vehicle_document(doc, v))
                                              for v in bundle.vehicles()]

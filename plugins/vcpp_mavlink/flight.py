@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from typing import Any, Mapping
 
 import numpy as np
 
 from vcpp.errors import StageError, UnsafePlanError
 from vcpp.geo import LocalFrame
 from vcpp.model.plan import Plan
+from vcpp.stages import FlightSortie, Route
 from vcpp_mavlink.attitude import heading_pitch_deg, roll_deg
 from vcpp_mavlink.geodesy import amsl_m
 
@@ -68,7 +68,8 @@ def plan_frame(plan: Plan) -> LocalFrame:
 
 
 def plan_sorties(plan: Plan) -> list[Sortie]:
-    """The plan's sorties (``route.extras['sorties']`` when the platform split the tour)."""
+    """The plan's sorties (``route.flight.sorties`` when the platform flies; else one sortie of
+    the whole route)."""
     route = plan.route
     frame = plan_frame(plan)
     vps = plan.viewpoints
@@ -80,25 +81,32 @@ def plan_sorties(plan: Plan) -> list[Sortie]:
     heading, pitch = heading_pitch_deg(vps.rotations)
     home_m = np.asarray(route.home_m, float)
     home_geo = frame.to_geodetic(home_m)[0]  # altitude in the origin's reference (relative heights use it)
-    parts = route.extras.get("sorties") or [{"visits": (0, len(route.order)), "legs": route.legs}]
     per_visit_s = route.inspection_s / max(len(route.order), 1)
     out, numbers = [], {}
-    for k, part in enumerate(parts):
-        start, stop = (int(v) for v in part["visits"])
-        legs = tuple(part["legs"])
-        if len(legs) != stop - start + 1:
-            raise StageError(f"sortie {k + 1}: {len(legs)} legs for {stop - start} viewpoints")
-        vehicle = int(part.get("vehicle", 1))  # a fleet's sorties each fly from their vehicle's home
+    for part in route_sorties(route):
+        start, stop = (int(v) for v in part.visits)
+        legs = tuple(part.legs)
+        vehicle = int(part.vehicle)  # a fleet's sorties each fly from their vehicle's home
         numbers[vehicle] = numbers.get(vehicle, 0) + 1
-        own = np.asarray(part.get("home_m", home_m), float)
-        geo = home_geo if part.get("home_m") is None else frame.to_geodetic(own)[0]
-        cuts = part.get("corner_cuts_m") or [(0.0,) * len(leg.points_m) for leg in legs]
-        stops = part.get("corner_stops") or [(False,) * len(leg.points_m) for leg in legs]
+        own = home_m if part.home_m is None else np.asarray(part.home_m, float)
+        geo = home_geo if part.home_m is None else frame.to_geodetic(own)[0]
+        cuts = part.corner_cuts_m or [(0.0,) * len(leg.points_m) for leg in legs]
+        stops = part.corner_stops or [(False,) * len(leg.points_m) for leg in legs]
         sortie = _sortie(numbers[vehicle], frame, own, geo, legs, range(start, stop), heading, pitch, cuts, stops)
         amsl = (float(geo[0]), float(geo[1]), amsl_m(plan.scene.origin, *geo))
         out.append(dataclasses.replace(sortie, duration_s=sortie.duration_s + per_visit_s * (stop - start),
-                                       vehicle=vehicle, start_s=float(part.get("start_s", 0.0)), home_lat_lon_alt=amsl))
+                                       vehicle=vehicle, start_s=float(part.start_s), home_lat_lon_alt=amsl))
     return out
+
+
+def route_sorties(route: Route) -> tuple[FlightSortie, ...]:
+    """The platform's sorties, or the whole route as one (a platform that does not fly states none)."""
+    if route.flight is not None and route.flight.sorties:
+        return route.flight.sorties
+    try:
+        return (FlightSortie(visits=(0, len(route.order)), legs=tuple(route.legs), duration_s=route.total_s),)
+    except ValueError as exc:
+        raise StageError(f"sortie 1: {exc}") from None
 
 
 def _sortie(number, frame, home_m, home_geo, legs, visits, heading, pitch, leg_cuts, leg_stops) -> Sortie:
@@ -144,10 +152,3 @@ def _sortie(number, frame, home_m, home_geo, legs, visits, heading, pitch, leg_c
 
 def _vertical(p: np.ndarray, home_m: np.ndarray) -> bool:
     return bool(np.hypot(*(np.asarray(p)[:2] - home_m[:2])) <= VERTICAL_TOL_M and p[2] > home_m[2])
-
-
-def extras_value(plan: Plan, key: str, fallback: Any) -> Any:
-    """A flight setting the platform put in ``route.extras`` (else ``fallback``)."""
-    extras: Mapping[str, Any] = plan.route.extras
-    value = extras.get(key)
-    return fallback if value is None else value

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -9,17 +10,9 @@ import shapely
 
 from vcpp.errors import UnsafePlanError
 from vcpp.model.plan import Plan
+from vcpp.stages import FlightLimits
 from vcpp_mavlink.clearance import path_clearance
-from vcpp_mavlink.flight import Sortie, extras_value, plan_sorties
-
-
-@dataclass(frozen=True, kw_only=True)
-class SafetyLimits:
-    clearance_m: float
-    position_error_m: float = 0.0  # tracking allowance on every segment (the platform's)
-    min_altitude_m: float = 0.0
-    max_altitude_m: float = float("inf")
-    geofence_m: np.ndarray | None = None  # (k, 2) local polygon
+from vcpp_mavlink.flight import Sortie, plan_sorties
 
 
 @dataclass(frozen=True)
@@ -39,20 +32,17 @@ class SafetyReport:
         return not self.problems
 
 
-def plan_limits(plan: Plan, clearance_m: float | None = None) -> SafetyLimits:
-    """The platform's limits from ``route.extras`` (an exporter's ``clearance_m`` overrides)."""
-    clearance = clearance_m if clearance_m is not None else extras_value(plan, "clearance_m", None)
-    if clearance is None:
-        raise UnsafePlanError("the route states no clearance_m: set clearance_m on the exporter")
-    fence = extras_value(plan, "geofence_m", None)
-    return SafetyLimits(clearance_m=float(clearance),
-                        position_error_m=float(extras_value(plan, "position_error_m", 0.0)),
-                        min_altitude_m=float(extras_value(plan, "min_altitude_m", 0.0)),
-                        max_altitude_m=float(extras_value(plan, "max_altitude_m", float("inf"))),
-                        geofence_m=None if fence is None else np.asarray(fence, float))
+def plan_limits(plan: Plan, clearance_m: float | None = None) -> FlightLimits:
+    """The platform's limits (``route.flight.limits``); an exporter's ``clearance_m`` overrides."""
+    flight = plan.route.flight
+    if flight is None:
+        if clearance_m is None:
+            raise UnsafePlanError("the route states no clearance_m: set clearance_m on the exporter")
+        return FlightLimits(clearance_m=float(clearance_m))
+    return flight.limits if clearance_m is None else dataclasses.replace(flight.limits, clearance_m=float(clearance_m))
 
 
-def check_sorties(plan: Plan, sorties: list[Sortie], limits: SafetyLimits) -> SafetyReport:
+def check_sorties(plan: Plan, sorties: list[Sortie], limits: FlightLimits) -> SafetyReport:
     """Every segment of every sortie's flown path keeps the clearance from targets and obstacles
     plus its tracking allowance (the position error, and at a corner flown through the corner's
     cut); every point but home is within the altitude band; every point is inside the geofence."""

@@ -15,7 +15,7 @@ from vcpp.errors import StageError
 from vcpp.model.scene import Scene
 from vcpp.model.viewpoints import Viewpoints
 from vcpp.options import Annotated, Ge
-from vcpp.stages import HOME, Leg, Route, Selection, StageContext
+from vcpp.stages import HOME, FlightSortie, Leg, Route, Selection, StageContext
 
 from vcpp_algorithms.tour import nearest_neighbour_2opt
 from vcpp_multirotor.options import MultirotorOptions
@@ -108,21 +108,20 @@ class FleetPlatform(MultirotorPlatform):
         for j, (p, start) in enumerate(zip(plans, starts)):
             for s in p["sorties"]:
                 a, b = s["visits"]
-                parts.append({**s, "visits": (a + offset, b + offset), "vehicle": j + 1,
-                              "home_m": p["home_m"], "start_s": s["start_s"] + start})
+                parts.append(FlightSortie(visits=(a + offset, b + offset), legs=s["legs"], duration_s=s["duration_s"],
+                                          vehicle=j + 1, home_m=p["home_m"], start_s=s["start_s"] + start))
                 legs.extend(s["legs"])
             visits.append(p["order"])
             offset += len(p["order"])
         full = np.concatenate(visits) if visits else np.zeros(0, int)
         if not legs:
             legs = [_leg(travels[0], HOME, HOME)]
-        extras = self._extras(scene, parts)
         longest = max(p["duration_s"] + s for p, s in zip(plans, starts))
         single = self._single_s(travels[0], order)
         closest = min((min_separation_m(plans[a]["track"], plans[b]["track"], starts[a], starts[b])
                        for a, b in itertools.combinations(range(len(plans)), 2)), default=np.inf)
-        fleet = {"sorties": [{"vehicle": q["vehicle"], "start_s": q["start_s"],
-                              "legs": [[l.points_m.tolist(), l.duration_s] for l in q["legs"]]} for q in parts],
+        fleet = {"sorties": [{"vehicle": q.vehicle, "start_s": q.start_s,
+                              "legs": [[l.points_m.tolist(), l.duration_s] for l in q.legs]} for q in parts],
                  "vehicles": [{"vehicle": j + 1, "home_m": p["home_m"].tolist(), "start_s": s,
                                "flight_s": p["duration_s"], "end_s": s + p["duration_s"],
                                "viewpoints": len(p["order"]), "sorties": len(p["sorties"])}
@@ -130,11 +129,11 @@ class FleetPlatform(MultirotorPlatform):
                  "longest_vehicle_s": longest, "single_vehicle_s": single,
                  "single_vehicle_s_per_vehicle": single / len(plans),
                  "separation_m": self.options.separation_m, "min_separation_m": closest}
-        extras.update(fleet=fleet)
         return Route(order=full, legs=tuple(legs), home_m=travels[0].home_m,
                      travel_s=float(sum(l.duration_s for l in legs)),
                      inspection_s=travels[0].inspection_s * len(full), nodes=full.copy(),
-                     platform_json={"fleet": fleet}, extras=extras)
+                     platform_json={"fleet": fleet},
+                     flight=self.flight(scene, parts, separation_m=self.options.separation_m))
 
     def _single_s(self, travel, order: np.ndarray) -> float:
         """What one vehicle (the first) would fly for the whole tour, sorties and swaps included."""

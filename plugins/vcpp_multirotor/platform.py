@@ -8,7 +8,7 @@ import numpy as np
 
 from vcpp.model.scene import Scene
 from vcpp.model.viewpoints import Viewpoints
-from vcpp.stages import HOME, Leg, Route, Selection, StageBase, StageContext
+from vcpp.stages import HOME, Flight, FlightLimits, FlightSortie, Leg, Route, Selection, StageBase, StageContext
 
 from vcpp_algorithms.tour import nearest_neighbour_2opt
 from vcpp_multirotor.airspace import Airspace
@@ -61,10 +61,11 @@ class MultirotorPlatform(StageBase):
             visit = order[start:stop]
             path = np.concatenate([[HOME], visit, [HOME]])
             sortie_legs = tuple(_leg(travel, int(a), int(b)) for a, b in zip(path[:-1], path[1:]))
-            parts.append({"visits": (start, stop), "legs": sortie_legs,
-                          "corner_cuts_m": tuple(travel.corner_cuts_m(int(a), int(b)) for a, b in zip(path[:-1], path[1:])),
-                          "corner_stops": tuple(travel.corner_stops(int(a), int(b)) for a, b in zip(path[:-1], path[1:])),
-                          "duration_s": sum(l.duration_s for l in sortie_legs) + travel.inspection_s * len(visit)})
+            pairs = list(zip(path[:-1], path[1:]))
+            parts.append(FlightSortie(visits=(start, stop), legs=sortie_legs,
+                                      corner_cuts_m=tuple(travel.corner_cuts_m(int(a), int(b)) for a, b in pairs),
+                                      corner_stops=tuple(travel.corner_stops(int(a), int(b)) for a, b in pairs),
+                                      duration_s=sum(l.duration_s for l in sortie_legs) + travel.inspection_s * len(visit)))
             if legs:  # last -> home and home -> next first make one contract leg through home
                 back = legs.pop()
                 legs.append(Leg(points_m=np.vstack([back.points_m, sortie_legs[0].points_m[1:]]),
@@ -77,7 +78,7 @@ class MultirotorPlatform(StageBase):
         return Route(order=order, legs=tuple(legs), home_m=travel.home_m,
                      travel_s=float(sum(l.duration_s for l in legs)),
                      inspection_s=travel.inspection_s * len(order), nodes=order.copy(),
-                     extras=self._extras(scene, parts))
+                     flight=self.flight(scene, parts))
 
     def _tour(self, travel: MultirotorTravel, chosen: np.ndarray) -> np.ndarray:
         """Nearest neighbour + 2-opt on the lower bounds (exact legs are planned afterwards)."""
@@ -93,17 +94,15 @@ class MultirotorPlatform(StageBase):
                              travel.travel_s(order[:-1], order[1:]), travel.inspection_s,
                              usable_s(self.options.battery_s, self.options.battery_reserve))
 
-    def _extras(self, scene: Scene, parts: list[dict]) -> dict:
+    def flight(self, scene: Scene, sorties: list[FlightSortie], separation_m: float | None = None) -> Flight:
+        """The sorties with the limits and settings they were planned with, for the flight exporters."""
         o, air = self.options, self.airspace(scene)
-        return {
-            "sorties": tuple(parts), "clearance_m": o.clearance_m,
-            "min_altitude_m": o.min_altitude_m, "max_altitude_m": o.max_altitude_m,
-            "geofence_m": None if air.fence_m is None else air.fence_m.tolist(),
-            "cruise_speed_m_s": o.cruise_speed_m_s, "climb_speed_m_s": o.climb_speed_m_s,
-            "descent_speed_m_s": o.descent_speed_m_s, "yaw_rate_deg_s": o.yaw_rate_deg_s,
-            "hold_s": o.hover_s, "battery_s": o.battery_s, "takeoff_m": air.takeoff_m.tolist(),
-            "battery_reserve": o.battery_reserve, "position_error_m": o.position_error_m, "accel_m_s2": o.accel_m_s2,
-        }
+        limits = FlightLimits(clearance_m=float(o.clearance_m), position_error_m=float(o.position_error_m),
+                              min_altitude_m=float(o.min_altitude_m), max_altitude_m=float(o.max_altitude_m),
+                              geofence_m=None if air.fence_m is None else np.array(air.fence_m, float))
+        return Flight(sorties=tuple(sorties), limits=limits, cruise_speed_m_s=float(o.cruise_speed_m_s),
+                      yaw_rate_deg_s=float(o.yaw_rate_deg_s), hold_s=float(o.hover_s), battery_s=o.battery_s,
+                      battery_reserve=o.battery_reserve, separation_m=separation_m)
 
 
 def _leg(travel: MultirotorTravel, a: int, b: int) -> Leg:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, ClassVar, Mapping, Protocol
 
 import numpy as np
@@ -11,6 +11,7 @@ from vcpp.model.scene import Scene
 from vcpp.model.viewpoints import Viewpoints
 from vcpp.options import Options
 from vcpp.stages.base import StageContext
+from vcpp.stages.flight import Flight
 from vcpp.stages.joints import JointCycle
 from vcpp.stages.protocol import capability, optional
 from vcpp.stages.solver import Selection
@@ -33,9 +34,9 @@ class Leg:
 class Route:
     """The visit: ``order`` indexes the candidates in visiting order; ``legs`` has len(order)+1
     moves (home -> first, ..., last -> home). ``platform_json``, a JSON-ready dict, is written
-    into plan.json as its "platform" section. ``joint_cycle``: a joint-space platform's
-    timed cycle (an arm's), for its exporters and checkers. ``extras`` holds platform data
-    for its own plugin's exporters (sorties)."""
+    into plan.json as its "platform" section. A platform's results for the exporters travel in
+    named fields: ``flight``, a flying platform's sorties and flight limits (``vcpp.stages.flight``);
+    ``joint_cycle``, a joint-space platform's timed cycle (``vcpp.stages.joints``)."""
 
     order: np.ndarray
     legs: tuple[Leg, ...]
@@ -44,8 +45,8 @@ class Route:
     inspection_s: float
     nodes: np.ndarray | None = None
     platform_json: Mapping[str, Any] | None = None
+    flight: Flight | None = None
     joint_cycle: JointCycle | None = None
-    extras: Mapping[str, Any] = field(default_factory=dict)
 
     @property
     def total_s(self) -> float:

@@ -38,7 +38,7 @@ def fleet_dir(tmp_path_factory, peers):
 
 def _sorties(plan):
     return sorted((int(s["vehicle"]), n) for v in (1, 2)
-                  for n, s in enumerate((x for x in plan.route.extras["fleet"]["sorties"] if x["vehicle"] == v), 1))
+                  for n, s in enumerate((x for x in plan.route.platform_json["fleet"]["sorties"] if x["vehicle"] == v), 1))
 
 
 def test_every_exporter_writes_each_vehicle_and_sortie(fleet_dir):

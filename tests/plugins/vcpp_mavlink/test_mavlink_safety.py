@@ -10,7 +10,7 @@ import trimesh
 
 from vcpp.errors import UnsafePlanError
 from vcpp.plugins import load_plugins
-from vcpp.stages import Leg, Route, export_plan
+from vcpp.stages import Flight, FlightLimits, FlightSortie, Leg, Route, export_plan
 from vcpp_mavlink.clearance import path_clearance
 
 
@@ -37,8 +37,10 @@ def colliding(plan):
     for a, b in zip(plan.viewpoints.positions_m[:-1], plan.viewpoints.positions_m[1:]):
         legs.append(Leg(points_m=np.vstack([a, b]), duration_s=5.0))
     legs.append(Leg(points_m=np.vstack([plan.viewpoints.positions_m[-1], home]), duration_s=10.0))
+    flight = Flight(sorties=(FlightSortie(visits=(0, len(plan.route.order)), legs=tuple(legs), duration_s=100.0),),
+                    limits=FlightLimits(clearance_m=2.0), cruise_speed_m_s=5.0, yaw_rate_deg_s=45.0, hold_s=1.0)
     route = Route(order=plan.route.order, legs=tuple(legs), home_m=home, travel_s=100.0,
-                  inspection_s=plan.route.inspection_s, extras={"clearance_m": 2.0})
+                  inspection_s=plan.route.inspection_s, flight=flight)
     return dataclasses.replace(plan, route=route)
 
 
@@ -101,17 +103,18 @@ def test_clearance_checker_refuses_a_hand_edited_mission(written_plan, tmp_path,
     assert code == 1 and "check clearance: FAILED" in out and "passes 0.00 m from a surface (clearance 2 m)" in out
 
 
-def with_extras(plan, **extras):
-    route = dataclasses.replace(plan.route, extras={**plan.route.extras, **extras})
-    return dataclasses.replace(plan, route=route)
+def with_limits(plan, **limits):
+    flight = plan.route.flight
+    flight = dataclasses.replace(flight, limits=dataclasses.replace(flight.limits, **limits))
+    return dataclasses.replace(plan, route=dataclasses.replace(plan.route, flight=flight))
 
 
 def test_exporters_refuse_flights_outside_the_altitude_band_or_the_geofence(box_plan, tmp_path):
     cls = load_plugins().exporters.get("wpl")
     low = min(vp[2] for vp in box_plan.viewpoints.positions_m)
     with pytest.raises(UnsafePlanError, match=r"m above ground, outside \[.*\] m"):
-        export_plan(cls(cls.Options()), with_extras(box_plan, min_altitude_m=low + 0.5), tmp_path)
-    tiny = [[-3.0, -3.0], [3.0, -3.0], [3.0, 3.0], [-3.0, 3.0]]
+        export_plan(cls(cls.Options()), with_limits(box_plan, min_altitude_m=low + 0.5), tmp_path)
+    tiny = np.array([[-3.0, -3.0], [3.0, -3.0], [3.0, 3.0], [-3.0, 3.0]])
     with pytest.raises(UnsafePlanError, match="is outside the geofence"):
-        export_plan(cls(cls.Options()), with_extras(box_plan, geofence_m=tiny), tmp_path)
+        export_plan(cls(cls.Options()), with_limits(box_plan, geofence_m=tiny), tmp_path)
     assert list(tmp_path.iterdir()) == []

@@ -50,14 +50,14 @@ def test_a_long_tour_is_split_into_sorties_within_the_budget(tmp_path):
     sel = Selection(chosen=np.arange(len(vps)), status="heuristic")
     one = single.route(scene, vps, sel, single.travel_model(scene, vps, ctx), ctx)
     many = split.route(scene, vps, sel, split.travel_model(scene, vps, ctx), ctx)
-    assert one.total_s > 150.0 and len(one.extras["sorties"]) == 1
-    sorties = many.extras["sorties"]
-    assert len(sorties) >= 2
-    assert [s["visits"] for s in sorties] == [(a, b) for a, b in zip([0] + [s["visits"][1] for s in sorties[:-1]], [s["visits"][1] for s in sorties])]
-    assert sorties[-1]["visits"][1] == len(vps)
+    assert one.total_s > 150.0 and len(one.flight.sorties) == 1
+    sorties = many.flight.sorties
+    assert len(sorties) >= 2 and many.flight.battery_s == 150.0 and many.flight.battery_reserve == 0.2
+    assert [s.visits for s in sorties] == [(a, b) for a, b in zip([0] + [s.visits[1] for s in sorties[:-1]], [s.visits[1] for s in sorties])]
+    assert sorties[-1].visits[1] == len(vps)
     for s in sorties:
-        assert s["duration_s"] <= 150.0 * (1 - 0.2) + 1e-9  # the default 20 % reserve stays unused
-        assert np.allclose(s["legs"][0].points_m[0], [-40, 0, 0]) and np.allclose(s["legs"][-1].points_m[-1], [-40, 0, 0])
+        assert s.duration_s <= 150.0 * (1 - 0.2) + 1e-9  # the default 20 % reserve stays unused
+        assert np.allclose(s.legs[0].points_m[0], [-40, 0, 0]) and np.allclose(s.legs[-1].points_m[-1], [-40, 0, 0])
     assert len(many.legs) == len(vps) + 1  # contract legs: the sortie changes pass through home
     assert many.total_s > one.total_s
 
@@ -66,7 +66,7 @@ def test_each_sortie_is_its_own_mission_file(tmp_path, box_plan_split):
     from vcpp.plugins import load_plugins
 
     plan = box_plan_split
-    n = len(plan.route.extras["sorties"])
+    n = len(plan.route.flight.sorties)
     assert n >= 2
     reg = load_plugins().exporters
     for name in ("qgc-plan", "wpl"):

@@ -91,7 +91,7 @@ def test_the_route_keeps_the_clearance_and_starts_with_a_vertical_takeoff(street
     assert np.allclose(last[-1], [-30, -30, 0])
     full = np.vstack([route.legs[0].points_m] + [leg.points_m[1:] for leg in route.legs[1:]])
     assert exact_min_distance(scene.solids, full[1:-1]) >= 3.0
-    assert route.extras["clearance_m"] == 3.0 and len(route.extras["sorties"]) == 1
+    assert route.flight.limits.clearance_m == 3.0 and len(route.flight.sorties) == 1
     assert route.travel_s == pytest.approx(sum(leg.duration_s for leg in route.legs))
 
 

@@ -134,7 +134,7 @@ def main() -> None:
     plan = plan_district(m, options=DistrictOptions(**m.raw["district"]))
     end_to_end_s = time.perf_counter() - t0
     d = plan.info["district"]
-    n_buildings = plan.scene.info["import_summary"]["targets"]
+    n_buildings = plan.scene.summary.figures["targets"]
 
     stages = build_stages(m, load_plugins())
     scene = build_scene(m, stages, context(m))

@@ -35,8 +35,8 @@ scene = stage.build(context())
 print(json.dumps({"wall_s": time.perf_counter() - w0, "cpu_s": time.process_time() - c0,
                   "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
                   "targets": len(scene.targets), "obstacles": len(scene.obstacles),
-                  "buildings_read": scene.info["import_summary"]["buildings_read"],
-                  "modelled": scene.info["import_summary"]["buildings_modelled"]}))
+                  "buildings_read": scene.summary.figures["buildings_read"],
+                  "modelled": scene.summary.figures["buildings_modelled"]}))
 """
 
 

@@ -65,7 +65,7 @@ def main() -> None:
     SceneCollider.inside = loop_inside
     looped, legs_old = merge()
     record = {"utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "load_avg_start": load_start,
-              "load_avg_end": os.getloadavg(), "buildings": plan.scene.info["import_summary"]["targets"],
+              "load_avg_end": os.getloadavg(), "buildings": plan.scene.summary.figures["targets"],
               "target_meshes": len(plan.scene.targets), "obstacles": len(plan.scene.obstacles),
               "covered_ratio": plan.coverage.covered_ratio, "coverage_met": bool(plan.coverage.met),
               "subproblems_met": sum(t["met"] for t in plan.info["district"]["targets"]),

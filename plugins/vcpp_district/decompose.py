@@ -32,8 +32,7 @@ def decompose(scene: Scene, reach_m: float) -> list[SubProblem]:
     for i, mesh in enumerate(scene.targets):
         near = [j for j in range(len(solids)) if j != i and _box_gap_m(boxes[i], boxes[j]) <= reach_m]
         sub = Scene(targets=(mesh,), obstacles=tuple(solids[j] for j in near), ground_z_m=scene.ground_z_m,
-                    origin=scene.origin, target_names=(names[i],), obstacle_names=tuple(names[j] for j in near),
-                    info={"district_target": i})
+                    origin=scene.origin, target_names=(names[i],), obstacle_names=tuple(names[j] for j in near))
         out.append(SubProblem(index=i, name=names[i], scene=sub))
     return out
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, ClassVar, Literal
+from typing import ClassVar, Literal
 
 import numpy as np
 from shapely.geometry import Polygon
@@ -13,7 +13,7 @@ from vcpp.errors import InputFileError
 from vcpp.model.scene import GeoOrigin, ImportSummary, Scene
 from vcpp.options import Annotated, Check, Ge, Gt, LatLonDeg, Options
 from vcpp.stages.base import StageBase, StageContext
-from vcpp_osm.footprints_geojson import ATTRIBUTION, footprints_collection
+from vcpp_osm.footprints_geojson import footprints_collection
 from vcpp_osm.group import target_meshes
 from vcpp_osm.heights import HeightRules
 from vcpp_osm.assemble import assemble
@@ -172,13 +172,8 @@ def _scene(result: ImportResult, targets: list[int], obstacles: list[int], path:
     footprints = footprints_collection(result.frame, tb, ob)
     # foreign members (RFC 7946 sec. 6.1): `vcpp scene` writes this file, so it carries the report
     footprints.update(import_summary=summary, import_warnings=list(result.log.warnings))
-    info: dict[str, Any] = {
-        "import_summary": summary,
-        "warnings": list(result.log.warnings),
-        "attribution": ATTRIBUTION,
-    }
     report = ImportSummary(lines=tuple(summary_lines(path, result, tb, ob, names, hidden, surface)),
-                           footprints_geojson=footprints)
+                           figures=summary, warnings=tuple(result.log.warnings), footprints_geojson=footprints)
     return Scene(targets=tuple(meshes), obstacles=tuple(b.mesh for b in ob), ground_z_m=0.0,
                  origin=result.frame.origin, target_names=tuple(names),
-                 obstacle_names=tuple(b.osm_id for b in ob), summary=report, info=info)
+                 obstacle_names=tuple(b.osm_id for b in ob), summary=report)

@@ -29,6 +29,9 @@ class ImportSummary:
     """What a target adapter reports about the input it read.
 
     lines              : printed by ``vcpp scene`` and ``vcpp plan`` (one fact each)
+    figures            : JSON-ready figures about the input read, by name (e.g. an OSM file's
+                         buildings_read), for scripts and benchmarks
+    warnings           : what the reader warned about in the input, one line each
     diagnosis          : JSON-ready findings about the input (e.g. a mesh's defects and repairs),
                          written into plan.json's ``scene.mesh_diagnosis``
     footprints_geojson : a GeoJSON FeatureCollection of the targets' and obstacles' footprints,
@@ -36,6 +39,8 @@ class ImportSummary:
     """
 
     lines: tuple[str, ...] = ()
+    figures: Mapping[str, Any] = field(default_factory=dict)
+    warnings: tuple[str, ...] = ()
     diagnosis: Mapping[str, Any] | None = None
     footprints_geojson: Mapping[str, Any] | None = None
 
@@ -56,7 +61,7 @@ class Scene:
 
     ``ground_z_m`` is the height of a ground plane (None: no ground). ``summary`` is the target
     adapter's import summary; ``table`` the table the target stands on, when the target adapter
-    knows it (an arm cell); ``info`` holds other data a target hands its own plugin's stages.
+    knows it (an arm cell).
     """
 
     targets: tuple[trimesh.Trimesh, ...]
@@ -67,7 +72,6 @@ class Scene:
     obstacle_names: tuple[str, ...] = ()
     summary: ImportSummary = field(default_factory=ImportSummary)
     table: RoundTable | None = None
-    info: Mapping[str, Any] = field(default_factory=dict)
 
     @cached_property
     def target(self) -> trimesh.Trimesh:

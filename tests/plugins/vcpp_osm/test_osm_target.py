@@ -52,21 +52,20 @@ def test_obstacle_margin_widens_and_narrows_the_obstacle_set(osm_files, archives
     assert none.obstacle_names == ()
 
 
-def test_info_is_complete_for_the_cli(archives):
-    info = archives.info
-    summary = info["import_summary"]
+def test_the_import_summary_is_complete_for_the_cli(archives):
+    summary = archives.summary.figures
     assert summary["buildings_read"] == 630 and summary["targets"] == 1 and summary["obstacles"] == 4
     # only the target and the buildings near it are modelled (and warned about): 8 of the 630
     assert summary["heights"] == {"tags": 0, "levels": 1, "default": 7}
     assert summary["skipped"] == {"missing_members": 1, "missing_nodes": 1}
-    assert len(info["warnings"]) == summary["warnings"] == 2
+    assert len(archives.summary.warnings) == summary["warnings"] == 2
     lines = archives.summary.lines
     assert lines[0].startswith("osm: Helsinki.osm.pbf: 630 buildings read, 8 modelled + 0 building:parts")
     assert "relation/6066 'Kansallisarkisto'" in lines[2]
     assert any("OpenStreetMap contributors, ODbL 1.0" in line for line in lines)
     fc = archives.summary.footprints_geojson
     assert fc["type"] == "FeatureCollection" and fc["license"] == "ODbL-1.0"
-    assert fc["import_summary"] == summary and fc["import_warnings"] == info["warnings"]
+    assert fc["import_summary"] == summary and fc["import_warnings"] == list(archives.summary.warnings)
     props = fc["features"][0]["properties"]
     assert props["height_m"] == 10.0 and props["min_height_m"] == 0.0 and props["height_source"] == "default"
     ring = fc["features"][0]["geometry"]["coordinates"]
@@ -86,7 +85,7 @@ def test_target_by_name_and_outline_id_give_the_parts_merged_into_one_solid(osm_
     # the walls the parts share are gone: 30 % less surface, the union's volume (overlaps once)
     parts_area = sum(m.area for m in by_id.targets)
     assert solid.area < 0.75 * parts_area
-    assert by_name.info["import_summary"]["target_meshes"] == 1 and by_name.info["import_summary"]["targets"] == 11
+    assert by_name.summary.figures["target_meshes"] == 1 and by_name.summary.figures["targets"] == 11
     assert "as 1 mesh(es) (way/419479428)" in by_name.summary.lines[2]
 
 
@@ -108,7 +107,7 @@ def test_all_buildings_are_targets_when_none_is_selected(osm_files):
     assert len(s.targets) == 23 and s.obstacles == ()
     assert all(m.is_watertight for m in s.targets)
     merged = _build(file=str(osm_files["oakland"]))  # row houses sharing walls become one solid each
-    assert merged.info["import_summary"]["targets"] == 23 and len(merged.targets) == 18
+    assert merged.summary.figures["targets"] == 23 and len(merged.targets) == 18
     joined = [n for n in merged.target_names if "+" in n]
     assert len(joined) == 2 and sum(n.count("+") + 1 for n in joined) == 7  # 7 houses in 2 rows
     assert all(m.is_watertight and m.is_winding_consistent for m in merged.targets)
@@ -166,7 +165,7 @@ def test_party_walls_shared_with_neighbours_are_measured(osm_files, archives):
     import trimesh
 
     s = _build(file=str(osm_files["helsinki"]), point_latlon_deg=[60.167801, 24.938653], obstacle_margin_m=25.0)
-    summary = s.info["import_summary"]
+    summary = s.summary.figures
     assert s.target_names == ("way/123525580",)  # Hotelli Torni, built against its neighbours
     share = summary["party_wall_m2"] / summary["target_area_m2"]
     # independent estimate: the share of surface samples lying on a neighbour's surface
@@ -174,4 +173,4 @@ def test_party_walls_shared_with_neighbours_are_measured(osm_files, archives):
     _, dist, _ = trimesh.proximity.closest_point(trimesh.util.concatenate(list(s.obstacles)), points)
     assert share == pytest.approx((dist < 0.05).mean(), abs=0.005) and 0.02 < share < 0.04
     assert any("of the target surface is wall shared with a neighbour" in line for line in s.summary.lines)
-    assert archives.info["import_summary"]["party_wall_m2"] == 0.0  # the archive stands free
+    assert archives.summary.figures["party_wall_m2"] == 0.0  # the archive stands free

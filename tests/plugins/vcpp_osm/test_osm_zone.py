@@ -46,7 +46,7 @@ def test_zone_import_equals_whole_file_import(osm_files, monkeypatch, table):
     zoned = _build(**table)
     whole = _whole_file(monkeypatch, **table)
     assert _fingerprint(zoned) == _fingerprint(whole)
-    assert zoned.info["import_summary"]["buildings_modelled"] < whole.info["import_summary"]["buildings_modelled"]
+    assert zoned.summary.figures["buildings_modelled"] < whole.summary.figures["buildings_modelled"]
 
 
 def test_area_polygon_and_bbox_select_the_same_buildings(osm_files):

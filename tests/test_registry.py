@@ -111,3 +111,16 @@ def test_lazy_and_eager_names_share_one_namespace():
         reg._as_plugin("two").lazy("greedy", "somewhere:Greedy")
     with pytest.raises(PluginError, match="not of the form 'package.module:Class'"):
         reg.lazy("other", "somewhere.Greedy")
+
+
+def test_a_command_of_the_old_shape_is_refused_with_what_vcpp_calls():
+    old = type("Up", (), {"name": "up", "help": "send it", "Options": Options,
+                          "add_arguments": lambda self, parser: None, "run": lambda self, args: 0})
+    with pytest.raises(PluginError, match=r"^plugin 'p1': command 'up' .* run\(args\) where vcpp calls run\(problem, ctx\)"):
+        Registry("commands")._as_plugin("p1").add(old)
+
+
+def test_a_command_may_leave_out_plan_mission():
+    new = type("Up", (), {"name": "up", "help": "send it", "Options": Options,
+                          "add_arguments": lambda self, parser: None, "run": lambda self, problem, ctx: 0})
+    Registry("commands").add(new)

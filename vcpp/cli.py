@@ -109,8 +109,19 @@ def build_parser(plugins, chosen: str | None = None) -> argparse.ArgumentParser:
         if chosen in (entry.name, "*"):
             command = entry.cls()
             command.add_arguments(cp)
-            cp.set_defaults(handler=lambda args, _plugins, _c=command: _c.run(args))
+            cp.set_defaults(handler=lambda args, _plugins, _c=command: run_command(_c, args, _plugins))
     return parser
+
+
+def run_command(command, args, plugins) -> int:
+    """A plugin command's run on its parsed arguments and the plugins loaded here; its context's
+    relative paths start at the working folder."""
+    import numpy as np
+
+    from vcpp.stages import CommandProblem, StageContext
+
+    ctx = StageContext(mission_dir=Path.cwd(), rng=np.random.default_rng(0))
+    return command.run(CommandProblem(args=args, plugins=plugins), ctx)
 
 
 def cmd_plan(args, plugins) -> int:

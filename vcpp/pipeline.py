@@ -20,7 +20,7 @@ from vcpp.plugins import Plugins, load_plugins
 from vcpp.progress import Progress
 from vcpp.registry import Registry
 from vcpp.kinds import BY_TABLE
-from vcpp.stages import (CoverProblem, SamplingProblem, StageContext, prepare, realisable, sampling_rounds,
+from vcpp.stages import (CoverProblem, MissionProblem, SamplingProblem, StageContext, prepare, realisable, sampling_rounds,
                          visibility_matrix)
 from vcpp.stages.base import uses_of
 from vcpp.stages.protocol import capability
@@ -90,6 +90,24 @@ def resolve_uses(stages: Mapping[str, Any], registries: Mapping[str, Registry]) 
     return resolved
 
 
+@dataclasses.dataclass(frozen=True, kw_only=True, eq=False)
+class MissionStages:
+    """A mission's six stages, built from ``plugins``, and the stages they use (``resolve_uses``)."""
+
+    plugins: Plugins
+    stages: dict[str, Any]
+    uses: dict[tuple[str, str], Any]
+
+
+def mission_stages(mission: Mission, plugins: Plugins | None = None) -> MissionStages:
+    """Every stage of ``mission`` and the stages they use, checked before any work starts. Given
+    no ``plugins`` (a fresh process, e.g. a Dask worker planning a sub-problem), it loads them:
+    this is the one entry point a plugin uses to get stages, so no plugin calls ``load_plugins``."""
+    plugins = plugins or load_plugins()
+    stages = build_stages(mission, plugins)
+    return MissionStages(plugins=plugins, stages=stages, uses=resolve_uses(stages, plugins.registries))
+
+
 def context(mission: Mission, progress: Progress | None = None,
             uses: Mapping[tuple[str, str], Any] | None = None) -> StageContext:
     """The run's context; ``uses`` the stages resolved for it (see ``resolve_uses``)."""
@@ -115,9 +133,14 @@ def run(mission: Mission, plugins: Plugins | None = None, progress: Progress | N
         if table in mission.raw:
             if table not in plugins.commands.names():
                 raise MissionError(table, f"no plugin plans [{table}] missions (see `vcpp plugins`)")
-            return plugins.commands.get(table)().plan_mission(mission, plugins, progress)
-    stages = build_stages(mission, plugins)
-    ctx = context(mission, progress, resolve_uses(stages, plugins.registries))
+            command = plugins.commands.get(table)()
+            plan_mission = capability(command, "commands", "plan_mission")
+            if plan_mission is None:
+                raise MissionError(table, f"the '{table}' command plans no missions (it has no plan_mission)")
+            return plan_mission(MissionProblem(mission=mission, plugins=plugins), context(mission, progress))
+    built = mission_stages(mission, plugins)
+    stages = built.stages
+    ctx = context(mission, progress, built.uses)
     timer = Timer()
     with timer("target"):
         scene = build_scene(mission, stages, ctx)

@@ -16,7 +16,7 @@ from tqdm import tqdm
 from vcpp.atomic import atomic_open
 from vcpp.errors import InputFileError, MissionError
 from vcpp.options import Annotated, Ge, Options, option_help
-from vcpp.stages import StageBase
+from vcpp.stages import CommandProblem, StageBase, StageContext
 
 from vcpp_calib.calibrate import (METHODS, FitSettings, check_enough, cross_validate, fit, folds,
                                   payload_folds, position_errors_mm, recommended_measurements,
@@ -84,7 +84,8 @@ class CalibrateCommand(StageBase):
         sim.add_argument("--truth", type=Path, default=None,
                          help="also write the simulated true kinematics (no deflection) here")
 
-    def run(self, args: argparse.Namespace) -> int:
+    def run(self, problem: CommandProblem, ctx: StageContext) -> int:
+        args = problem.args
         urdf = robot_urdf(args.robot if (args.robot or args.urdf) else "irb4400", args.urdf)
         model, nominal = load_arm(urdf, args.tool)
         rng = np.random.default_rng(args.seed)

@@ -10,7 +10,7 @@ from typing import ClassVar
 
 from vcpp.errors import InputFileError
 from vcpp.progress import Progress
-from vcpp.stages.base import StageBase
+from vcpp.stages import CommandProblem, MissionProblem, StageBase, StageContext
 
 from vcpp_district.engine import stderr_report
 from vcpp_district.options import DistrictOptions, district_options
@@ -37,7 +37,11 @@ class DistrictCommand(StageBase):
                             help="processes of the embedded LocalCluster (default: [district] workers, else 2)")
         parser.add_argument("--quiet", action="store_true", help="no progress lines")
 
-    def plan_mission(self, mission, plugins, progress: Progress | None = None, report=None, **overrides):
+    def plan_mission(self, problem: MissionProblem, ctx: StageContext):
+        """The district plan of a mission with a [district] table, for `vcpp plan`."""
+        return self.plan_with(problem.mission, problem.plugins, ctx.progress)
+
+    def plan_with(self, mission, plugins, progress: Progress | None = None, report=None, **overrides):
         """The district plan of ``mission`` (its [district] table, less ``overrides`` that are
         not None); ``progress`` shows a bar of buildings done / total, ``report`` gets each."""
         from vcpp_district.planner import plan_district
@@ -49,18 +53,17 @@ class DistrictCommand(StageBase):
             raise InputFileError(f"--{exc}") from None
         return plan_district(mission, plugins, options, progress, report)
 
-    def run(self, args: argparse.Namespace) -> int:
+    def run(self, problem: CommandProblem, ctx: StageContext) -> int:
         from vcpp.model.mission import load_mission
         from vcpp.outputs import run_checks, write_outputs
         from vcpp.pipeline import context
-        from vcpp.plugins import load_plugins
         from vcpp.report import plan_summary
 
-        plugins = load_plugins()
+        args, plugins = problem.args, problem.plugins
         mission = load_mission(args.mission)
         progress = Progress.auto(args.quiet)
-        plan = self.plan_mission(mission, plugins, progress, None if args.quiet else stderr_report,
-                                 scheduler=args.scheduler, workers=args.workers)
+        plan = self.plan_with(mission, plugins, progress, None if args.quiet else stderr_report,
+                              scheduler=args.scheduler, workers=args.workers)
         write_outputs(plan, args.out, plugins)
         print(plan_summary(plan, args.out))
         d = plan.info["district"]

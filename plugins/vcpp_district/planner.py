@@ -8,8 +8,8 @@ from vcpp import __version__
 from vcpp.errors import MissionError
 from vcpp.model.mission import Mission
 from vcpp.model.plan import Plan
-from vcpp.pipeline import Timer, build_scene, build_stages, context, make_stage, resolve_uses
-from vcpp.plugins import Plugins, load_plugins
+from vcpp.pipeline import Timer, build_scene, context, make_stage, mission_stages
+from vcpp.plugins import Plugins
 from vcpp.progress import Progress
 
 from vcpp_district.decompose import decompose
@@ -21,10 +21,10 @@ from vcpp_district.options import DistrictOptions
 def plan_district(mission: Mission, plugins: Plugins | None = None, options: DistrictOptions | None = None,
                   progress: Progress | None = None, report: Report | None = None) -> Plan:
     """The district plan; the same for any ``options.scheduler`` / ``workers`` given the mission's seed."""
-    plugins = plugins or load_plugins()
     options = options or DistrictOptions()
-    stages = build_stages(mission, plugins)
-    ctx = context(mission, progress, resolve_uses(stages, plugins.registries))
+    built = mission_stages(mission, plugins)
+    plugins, stages = built.plugins, built.stages
+    ctx = context(mission, progress, built.uses)
     timer = Timer()
     with timer("target"):
         scene = build_scene(mission, stages, ctx)

@@ -11,8 +11,7 @@ import numpy as np
 from vcpp.model.mission import Mission, StageSpec
 from vcpp.model.patches import Patches
 from vcpp.model.viewpoints import Viewpoints
-from vcpp.pipeline import Timer, build_stages, make_stage, resolve_uses, view_plan
-from vcpp.plugins import load_plugins
+from vcpp.pipeline import Timer, make_stage, mission_stages, view_plan
 from vcpp.stages import StageContext
 
 from vcpp_district.decompose import SubProblem
@@ -44,9 +43,8 @@ def solve_subproblem(mission: Mission, sub: SubProblem, fallback: StageSpec | No
     ``fallback`` sampler is given ([district] fallback_sampler), the sub-problem is planned again
     with it (its own random stream) and the cover seeing more patches is kept."""
     cpu0 = time.process_time()
-    plugins = load_plugins()
-    stages = build_stages(mission, plugins)
-    uses = resolve_uses(stages, plugins.registries)
+    built = mission_stages(mission)  # a worker is a fresh process: the pipeline loads the plugins
+    plugins, stages, uses = built.plugins, built.stages, built.uses
     timer = Timer()
     best = _attempt(mission, stages, sub, timer, 0, uses)
     if not best["met"] and fallback is not None:

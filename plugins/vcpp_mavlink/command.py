@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 from typing import ClassVar
 
-from vcpp.stages import StageBase
+from vcpp.stages import CommandProblem, StageBase, StageContext
 from vcpp_mavlink.link import VehicleLink
 from vcpp_mavlink.source import load_source
 from vcpp_mavlink.transfer import Timing
@@ -38,8 +38,9 @@ class UploadCommand(StageBase):
                             help="ArduPilot: enable the uploaded fence (FENCE_ENABLE=1, FENCE_TYPE with polygon and "
                                  "ceiling, FENCE_ALT_MAX = the plan's max_altitude_m); without it a warning lists them")
 
-    def run(self, args: argparse.Namespace) -> int:
-        source = load_source(args.source, args.firmware, args.sortie, args.vehicle)
+    def run(self, problem: CommandProblem, ctx: StageContext) -> int:
+        args = problem.args
+        source = load_source(args.source, args.firmware, args.sortie, args.vehicle, problem.plugins)
         fence = None if args.no_fence or not source.fence_lat_lon else fence_items(source.fence_lat_lon)
         link = VehicleLink(args.connect, baud=args.baud, wait_s=args.wait_s)
         try:

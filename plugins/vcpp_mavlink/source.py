@@ -26,9 +26,10 @@ class UploadSource:
 
 
 def load_source(path: Path, firmware: str | None, sortie: int | None = None,
-                vehicle: int | None = None) -> UploadSource:
+                vehicle: int | None = None, plugins=None) -> UploadSource:
     """The mission of ``vehicle`` (a fleet's, from 1) and its ``sortie`` (from 1). Either may be
-    left out only where the source holds one choice; otherwise InputFileError names the choices."""
+    left out only where the source holds one choice; otherwise InputFileError names the choices.
+    A mission .toml is planned with ``plugins`` (vcpp.plugins.Plugins; None: the pipeline loads them)."""
     path = Path(path)
     if path.is_dir():
         return from_plan_file(pick_plan_file(path, firmware, sortie, vehicle))
@@ -36,7 +37,7 @@ def load_source(path: Path, firmware: str | None, sortie: int | None = None,
         _check_named(path, sortie, vehicle)
         return from_plan_file(path) if path.suffix == ".plan" else from_wpl_file(path, firmware)
     if path.suffix == ".toml":
-        return from_mission(path, firmware or "ardupilot", sortie, vehicle)
+        return from_mission(path, firmware or "ardupilot", sortie, vehicle, plugins)
     raise InputFileError(f"{path}: expected a .plan or .waypoints file, a plan folder or a mission .toml")
 
 
@@ -103,14 +104,15 @@ def from_wpl_file(path: Path, firmware: str | None) -> UploadSource:
     return UploadSource(label=str(path), firmware=fw, mission=items, fence_lat_lon=None)
 
 
-def from_mission(path: Path, firmware: str, sortie: int | None = None, vehicle: int | None = None) -> UploadSource:
+def from_mission(path: Path, firmware: str, sortie: int | None = None, vehicle: int | None = None,
+                 plugins=None) -> UploadSource:
     """Plan the mission now (nothing written) and take the sortie's items from the exporters' code,
     so the same safety check applies."""
     from vcpp.model.mission import load_mission
     from vcpp.pipeline import run
     from vcpp_mavlink.bundle import FlightOptions, flight_bundle
 
-    plan = run(load_mission(path))
+    plan = run(load_mission(path), plugins)
     bundle = flight_bundle(plan, FlightOptions(firmware=firmware))
     k = pick_sortie([(s.vehicle, s.number) for s in bundle.sorties], sortie, vehicle, str(path))
     s, items = bundle.sorties[k], bundle.items[k]

@@ -11,7 +11,7 @@ from typing import ClassVar
 from vcpp.errors import InputFileError
 from vcpp.model.scene import GeoOrigin
 from vcpp.options import Options
-from vcpp.stages.base import StageBase
+from vcpp.stages import CommandProblem, StageBase, StageContext
 from vcpp_osm.footprints_geojson import ATTRIBUTION
 from vcpp_osm.importer import ImportSettings, build_buildings, centre_lonlat, read_footprints
 from vcpp_osm.project import xy_to_lonlat
@@ -35,7 +35,8 @@ class OsmListCommand(StageBase):
         parser.add_argument("--warnings", action="store_true", help="print every import warning too")
         parser.add_argument("--json", action="store_true", help="one JSON object: summary, buildings, warnings")
 
-    def run(self, args: argparse.Namespace) -> int:
+    def run(self, problem: CommandProblem, ctx: StageContext) -> int:
+        args = problem.args
         log = ImportLog()
         footprints = read_footprints(args.file, log)
         if not footprints:

@@ -19,7 +19,7 @@ DEFAULT_STAGES = {"patches": "uniform", "visibility": "pinhole", "solver": "gree
 DEFAULT_OUTPUTS = ("plan-json", "viewpoints-csv", "coverage-ply")
 PLANNER_TABLES = ("district",)
 """Top-level tables that hand the whole mission to the plugin command of that name (its
-``plan_mission(mission, plugins, progress) -> Plan``), e.g. [district] to vcpp_district."""
+``plan_mission(MissionProblem, ctx) -> Plan``), e.g. [district] to vcpp_district."""
 TOP_KEYS = set(STAGE_KEYS) | set(PLANNER_TABLES) | {"seed", "camera", "requirement", "outputs", "checks",
                                                     "origin", "name", "description"}
 

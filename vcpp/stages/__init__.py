@@ -2,7 +2,7 @@
 
 from vcpp.stages.base import StageBase, StageContext
 from vcpp.stages.checker import CheckProblem, CheckReport, Checker, run_check
-from vcpp.stages.command import Command
+from vcpp.stages.command import Command, CommandProblem, MissionProblem
 from vcpp.stages.exporter import ExportProblem, Exporter, export_plan
 from vcpp.stages.flight import Flight, FlightLimits, FlightSortie
 from vcpp.stages.joints import JointCycle, JointLimits, JointTrajectory
@@ -17,8 +17,8 @@ from vcpp.stages.visibility import Visibility, VisibilityModel, VisibilityProble
 from vcpp.kinds import KINDS
 
 __all__ = [
-    "KINDS", "HOME", "CheckProblem", "CheckReport", "Checker", "Command", "CoverProblem",
-    "ExportProblem", "Exporter", "Flight", "FlightLimits", "FlightSortie", "JointCycle", "JointLimits", "JointTrajectory", "Leg", "Patcher", "Platform", "Route", "Sampler",
+    "KINDS", "HOME", "CheckProblem", "CheckReport", "Checker", "Command", "CommandProblem", "CoverProblem",
+    "ExportProblem", "Exporter", "Flight", "FlightLimits", "FlightSortie", "JointCycle", "JointLimits", "JointTrajectory", "Leg", "MissionProblem", "Patcher", "Platform", "Route", "Sampler",
     "SamplingProblem", "Selection", "Solver", "StageBase", "StageContext", "Target", "TravelModel",
     "Visibility", "VisibilityModel", "VisibilityProblem", "cluster_nodes", "export_plan",
     "prepare", "realisable", "run_check", "sampling_rounds", "tour_time_s", "visibility_matrix",

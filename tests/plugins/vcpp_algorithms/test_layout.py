@@ -42,3 +42,17 @@ def test_a_plugin_imports_no_other_plugin(plugin):
     bad = {f: sorted(n for n in names if n.startswith("vcpp_") and n not in (plugin, LIBRARY))
            for f, names in imported_packages(PLUGINS / plugin).items()}
     assert {f: n for f, n in bad.items() if n} == {}
+
+
+def test_no_plugin_loads_plugins():
+    """Only the CLI and the pipeline load plugins; a plugin gets stages through the context,
+    its problem (CommandProblem, MissionProblem) or vcpp.pipeline.mission_stages."""
+    found = {}
+    for path in PLUGINS.rglob("*.py"):
+        uses = [node for node in ast.walk(ast.parse(path.read_text()))
+                if (isinstance(node, ast.Name) and node.id == "load_plugins")
+                or (isinstance(node, ast.Attribute) and node.attr == "load_plugins")
+                or (isinstance(node, ast.alias) and node.name == "load_plugins")]
+        if uses:
+            found[str(path.relative_to(ROOT))] = len(uses)
+    assert found == {}

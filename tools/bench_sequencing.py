@@ -193,12 +193,22 @@ def vs_lkh_table(rows) -> str:
     return "\n".join(lines)
 
 
-def scene_1000(plugins):
+def scene_1000(plugins, multiplicity: int = 1):
     """The 1,000-viewpoint scene of ``tour_1000``: mission 01's box, 1,800 patches, seed 1, its
-    first 1,000 candidates."""
-    mission, stages, scene, cands, vis, _ = uav_problem(MISSIONS[0], 1, plugins, {"patches": {"target_patches": 1800}})
+    first 1,000 candidates; ``multiplicity`` > 1 asks every patch to be seen that often on
+    SCENE_1000_RATIO of the surface (covers of tens of viewpoints instead of 8-9)."""
+    from vcpp.model.requirement import Requirement
+
+    req = None if multiplicity == 1 else Requirement(multiplicity=multiplicity, ratio=SCENE_1000_RATIO)
+    mission, stages, scene, cands, vis, _ = uav_problem(MISSIONS[0], 1, plugins, {"patches": {"target_patches": 1800}},
+                                                        requirement=req)
     keep = np.arange(min(1000, len(cands)))
     return mission, stages, scene, cands.subset(keep), vis[keep]
+
+
+SCENE_1000_RATIO = 0.95
+"""Share of the box seen ``--multiplicity`` times in the 1,000-candidate scene (its base and
+grazing patches are seen by few candidates)."""
 
 
 LARGE = {"mission": "30_helsinki_building_uav_missions.toml", "multiplicity": 3, "ratio": 0.95}
@@ -254,6 +264,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--vs-lkh-missions", nargs="*", default=VS_LKH_MISSIONS, help="mission files for --vs-lkh")
     ap.add_argument("--vs-lkh-1000", type=Path, default=None, metavar="JSONL",
                     help="as --vs-lkh on the 1,000-viewpoint scene of --tour-1000 (appends)")
+    ap.add_argument("--multiplicity", type=int, default=1,
+                    help="with --vs-lkh-1000: every patch seen this often (on SCENE_1000_RATIO of the box)")
     ap.add_argument("--large", type=Path, default=None, metavar="JSONL",
                     help="cover-lkh-ls (and --solvers) on LARGE, ~150 viewpoints, vs LKH-3 (appends)")
     ap.add_argument("--table", type=Path, default=None, metavar="JSONL", help="only print the --vs-lkh table of a JSONL")
@@ -276,8 +288,9 @@ def main(argv: list[str] | None = None) -> int:
             mission, stages, scene, cands, vis, _ = uav_problem(path, 30, plugins, requirement=req)
             label, solvers, out = f"{path.stem} gamma {req.multiplicity}", args.solvers if args.solvers != SOLVERS else ["cover-lkh-ls"], args.large
         else:
-            mission, stages, scene, cands, vis = scene_1000(plugins)
-            label, solvers, out = "scene_1000", args.solvers if args.solvers != SOLVERS else SEQUENCING, args.vs_lkh_1000
+            mission, stages, scene, cands, vis = scene_1000(plugins, args.multiplicity)
+            label = "scene_1000" + (f" gamma {args.multiplicity}" if args.multiplicity > 1 else "")
+            solvers, out = args.solvers if args.solvers != SOLVERS else SEQUENCING, args.vs_lkh_1000
         with out.open("a") as log:
             print(vs_lkh_table(vs_lkh_case(plugins, solvers, log, label, mission, stages, scene, cands, vis, {})))
         return 0

@@ -244,12 +244,16 @@ OFFLINE_S = 240.0
 """Time limit of the offline `ilp-offline` runs (``--offline``): a proof of the optimum (or a better
 bound) for the runs the timed solvers left unproved; its cover is never counted as a vcpp cover."""
 
+OFFLINE_HEURISTIC_SHARE = 0.15
+"""Share of OFFLINE_S for the offline ILP's lp-round (the rest proves: on Table 3.3's (50, 90)
+dilation instance the row-generation MIP needed 178 s)."""
+
 OFFLINE = ("ilp-offline",)
 """Solver labels whose covers are bounds evidence only (longer than the per-instance budget)."""
 
 
 def run_table(table, seeds, quick, ilp_time, log, done=frozenset(), instances_dir=None, solvers_only=None,
-              offline=None):
+              offline=None, only_cells=None):
     """Seed-major: every cell and sampler gets seed 0 before any gets seed 1, so a run cut short
     still covers the whole design. Sampler instances persist across seeds (their voxel grids and
     medial object do not depend on the seed; results are the same as with fresh instances)."""
@@ -260,11 +264,13 @@ def run_table(table, seeds, quick, ilp_time, log, done=frozenset(), instances_di
         for label, scene, pts, cam, req, samplers, solvers, plat in grid:
             with_ilp = {**solvers, "lp-round": ("lp-round", {"time_limit_s": LP_ROUND_S}),
                         "ilp": ("ilp", {"time_limit_s": ilp_time}),
-                        "ilp-offline": ("ilp", {"time_limit_s": OFFLINE_S})}
+                        "ilp-offline": ("ilp", {"time_limit_s": OFFLINE_S, "heuristic_share": OFFLINE_HEURISTIC_SHARE})}
             for sname, (kind, opts) in samplers.items():
                 if (table, label, sname, seed) in done:
                     continue
                 if offline is not None and (table, label, sname, seed) not in offline:
+                    continue
+                if only_cells is not None and f"{table} {label} {sname}" not in only_cells:
                     continue
                 limit = ilp_time if quick else min(ilp_time, FAST_CELLS_S.get((table, label, sname), ilp_time))
                 with_ilp["ilp"] = ("ilp", {"time_limit_s": limit})
@@ -647,6 +653,8 @@ def main(argv=None) -> int:
     ap.add_argument("--offline", type=Path, default=None,
                     help=f"run `ilp-offline` ({OFFLINE_S:g} s) on the runs of this record no timed solver proved")
     ap.add_argument("--seed-list", default=None, help="comma-separated seeds (instead of --seeds)")
+    ap.add_argument("--only", default=None,
+                    help="';'-separated 'TABLE CELL SAMPLER' runs to do, e.g. '3.3 (50, 90) dilation'")
     ap.add_argument("--interleave", action="store_true", help="every table's seed s before any seed s + 1")
     ap.add_argument("--decoder", action="store_true", help="only time RKGA generations (2,000 x 3,000 x 2,500)")
     args = ap.parse_args(argv)
@@ -681,7 +689,8 @@ def main(argv=None) -> int:
             only = None if args.solvers is None else {x.strip() for x in args.solvers.split(",") if x.strip()}
             for table, which in plan:
                 ilp_time = args.ilp_time or (default_ilp if args.quick else ILP_TIME_S.get(table, default_ilp))
-                results += run_table(table, which, args.quick, ilp_time, log, done, args.instances, only, offline)
+                results += run_table(table, which, args.quick, ilp_time, log, done, args.instances, only, offline,
+                                     None if args.only is None else {c.strip() for c in args.only.split(";")})
     text = optimum_table(results) if args.optimum else summarise(results)
     print(text)
     if args.markdown:

@@ -334,7 +334,7 @@ def ms(values):
 
 def summarise(results) -> str:
     """Markdown: per cell and sampler, mean ± std over seeds of n_res, delta, time, and each
-    solver's gap to the ILP's proved lower bound on the same candidates."""
+    solver's gap to the best bound any solver proved on the same candidates (the ILP's, its LP's)."""
     lines = []
     for table in sorted({r["table"] for r in results}):
         rows = [r for r in results if r["table"] == table]
@@ -342,27 +342,28 @@ def summarise(results) -> str:
             for limit in sorted({r.get("ilp_limit_s", 30.0) for r in rows}):
                 lines += sweep_tables([r for r in rows if r.get("ilp_limit_s", 30.0) == limit])
             continue
-        solvers = list(rows[0]["solvers"])
+        solvers = list(dict.fromkeys(s for r in rows for s in r["solvers"]))
         lines.append(f"\n#### {table} (up to {len({r['seed'] for r in rows})} seeds per cell, runs in brackets; "
                      f"{rows[0]['patches']} patches)\n")
-        head = ["cell", "sampler", "candidates", "sampler s", "visibility s", "ILP lower bound"]
+        head = ["cell", "sampler", "candidates", "sampler s", "visibility s", "best lower bound"]
         head += [f"{s}: n_res / delta % / gap % / s" for s in solvers]
         lines.append("| " + " | ".join(head) + " |")
         lines.append("|" + "---|" * len(head))
         for cell in dict.fromkeys(r["cell"] for r in rows):
             for sampler in dict.fromkeys(r["sampler"] for r in rows if r["cell"] == cell):
                 group = [r for r in rows if r["cell"] == cell and r["sampler"] == sampler]
-                lbs = [g["solvers"]["ilp"]["lb"] for g in group]
-                opt = sum(_proved(g["solvers"]["ilp"]) for g in group)
+                lbs = [_best_lb(g) for g in group]
+                opt = sum(_run_optimum(g, solvers)["proved"] for g in group)
                 row = [cell, f"{sampler} ({len(group)})", ms([g["candidates"] for g in group]),
                        ms([g["sampler_s"] for g in group]),
                        ms([g["visibility_s"] for g in group]), f"{ms(lbs)} ({opt}/{len(group)} proved)"]
                 for s in solvers:
-                    sel = [g["solvers"][s] for g in group]
-                    ok = [_covers(v, g) for v, g in zip(sel, group)]
+                    pairs = [(g["solvers"][s], g) for g in group if s in g["solvers"]]
+                    sel = [v for v, _ in pairs]
+                    ok = [_covers(v, g) for v, g in pairs]
                     row.append(f"{ms([v['n'] for v in sel])} / {ms([100 * v['delta'] for v in sel])}"
                                f"{'' if all(ok) else f' ({sum(ok)}/{len(sel)} met)'} / "
-                               f"{_gaps([_gap(v, g['solvers']['ilp']['lb']) if k else None for v, g, k in zip(sel, group, ok)], ok)} / "
+                               f"{_gaps([_gap(v, _best_lb(g)) if k else None for (v, g), k in zip(pairs, ok)], ok)} / "
                                f"{ms([v['time_s'] for v in sel])}")
                 lines.append("| " + " | ".join(row) + " |")
     return "\n".join(lines) + "\n"
@@ -573,6 +574,11 @@ def write_block(path: Path, name: str, text: str) -> None:
         raise SystemExit(f"{path}: needs one '<!-- {name}:begin' line and one '<!-- {name}:end -->' after it")
     with atomic_open(path) as fh:
         fh.write("".join(lines[:begin[0] + 1]) + text.strip("\n") + "\n" + "".join(lines[end[0]:]))
+
+
+def _best_lb(run) -> float | None:
+    """The largest positive bound any solver of the run proved (None without one)."""
+    return max((v["lb"] for v in run["solvers"].values() if v.get("lb") is not None and v["lb"] > 0), default=None)
 
 
 def _run_optimum(run, solvers) -> dict:

@@ -170,8 +170,12 @@ CH3_BASELINES = (("offset", "greedy"), ("sphere", "greedy"))
 CH3_SAMPLER = ("the ch. 3 sampler (dilation shell, 3 sample-and-solve rounds as in sec. 3.3.1) with vcpp's "
                "default facing-only potential field, where the thesis sums every patch (Fig. 4.9 below runs "
                "the plain sum)")
-DIFFERS_3_3 = ("vcpp runs, in place of the target object of Table 3.1, a 85 x 100 x 30 m podium with a 50 x 60 x 150 m "
-               "shaft of that kind (boxes); " + CH3_SAMPLER + "; offset: one candidate per patch; sphere: one "
+_OBJ1 = thesis("Sec. 3.3.1 (Fig. 3.4)", "chapter 3 target object 1")
+_BOX1 = thesis("Fig. 3.4", "chapter 3 target object 1 bounding box")
+DIFFERS_3_3 = (f"vcpp runs, in place of the first target object of the thesis (sec. 3.3.1 and Fig. 3.4: "
+               f"{float(_OBJ1[0]):,.0f} triangles, {_BOX1[0]:g} x {_BOX1[1]:g} x {_BOX1[2]:g} m), "
+               "a 85 x 100 x 30 m podium with a 50 x 60 x 150 m "
+               "shaft of that bounding box (boxes); " + CH3_SAMPLER + "; offset: one candidate per patch; sphere: one "
                "view sphere")
 DIFFERS_3_4 = ("vcpp runs, in place of the statue of Table 3.2 (not available), the Stanford bunny scaled to 1.12 x 1.37 x "
                "1.68 m (only part of it coverable twice: column 'coverable'); " + CH3_SAMPLER + ". Counts of a "

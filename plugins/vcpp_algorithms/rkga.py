@@ -42,7 +42,9 @@ TimeLimit = Annotated[float, Gt(0)] | None
 class GaParameters(Options):
     """The BRKGA's search parameters, declared once: the engine's ``RkgaConfig`` and every GA
     solver's ``Options`` extend this table (a solver may change a default, e.g. stop on a stall).
-    Defaults are the thesis's (ch. 4: 2,000 chromosomes, 240 generations, mutants 0.3, crossover 0.7)."""
+    Defaults follow the GA of the thesis's chapter 4 where it gives them (sec. 4.2.2: 2,000 chromosomes,
+    240 iterations, mutation rate 0.3 (here the mutants' share), crossover rate 0.7); the elite share 0.2
+    is ours (the thesis gives none; chapters 7 and 8 give no GA size either)."""
 
     population: Annotated[int, Ge(2)] = 2000
     """chromosomes per generation"""

@@ -6,7 +6,8 @@ import numpy as np
 
 from vcpp.geo import LocalFrame
 
-EARTH_RADIUS_M = 6371000.0  # the sphere of the thesis's haversine mapping (Eqn. 5.1)
+# the mean Earth radius, for the haversine mapping of the thesis's Eqn. 5.1 (the thesis gives no radius)
+EARTH_RADIUS_M = 6371000.0
 
 
 def lonlat_to_xy(frame: LocalFrame, lonlat: np.ndarray) -> np.ndarray:

@@ -89,10 +89,18 @@ def grid(patches: int):
 RKGA_SIZE = (200, 40, 15)  # population, generations, stall (0: none); the thesis's: 2,000 x 240, no stall
 
 
+def size_label(size) -> str:
+    """The solver label of an RKGA of another size run beside ``rkga`` (``--also-rkga``)."""
+    pop, gens, stall = size
+    return f"rkga {pop}x{gens}" + (f" stall {stall}" if stall else "")
+
+
 def run(seeds: int, patches: int, ilp_s: float, log, done: frozenset, rkga_size=RKGA_SIZE,
-        only=(), sampler_names=None) -> None:
+        only=(), sampler_names=None, also_rkga=None) -> None:
     """Seed-major, so a run cut short still covers every cell. ``only``: run the cells whose label
-    contains one of these; ``sampler_names``: these samplers only (the GA-size check runs a few cells)."""
+    contains one of these; ``sampler_names``: these samplers only (the GA-size check runs a few cells);
+    ``also_rkga``: (population, generations, stall) of a second RKGA solved on the same candidates and
+    visibility in the same run, recorded as ``size_label(also_rkga)``."""
     plat = {"clearance_m": 1.0, "min_altitude_m": 1.0, "max_altitude_m": 400.0}
     req = Requirement(multiplicity=1, ratio=0.99)
     pop, gens, stall = rkga_size
@@ -108,8 +116,12 @@ def run(seeds: int, patches: int, ilp_s: float, log, done: frozenset, rkga_size=
                 key = (cell.split("|")[0], cell.split("|")[3], sname)
                 instances.setdefault(key, bv.stage("samplers", *spec))
                 solvers = {"greedy": ("greedy", {}), "rkga": rk, "ilp": ("ilp", {"time_limit_s": ilp_s})}
+                if also_rkga:
+                    solvers[size_label(also_rkga)] = ("rkga", {"population": also_rkga[0], "generations": also_rkga[1],
+                                                               "stall_generations": also_rkga[2] or None})
                 r = bv.run_cell(scene, pts, cam, req, instances[key], solvers, plat, seed)
                 r.update(cell=cell, sampler=sname, seed=seed, patches=len(pts), ilp_limit_s=ilp_s, rkga_size=list(rkga_size),
+                         also_rkga=list(also_rkga) if also_rkga else None,
                          patcher=pts.info.get("method"), patch_fidelity=pts.info.get("fidelity"), commit=commit)
                 log.write(json.dumps(r) + "\n")
                 log.flush()
@@ -221,13 +233,17 @@ def main(argv=None) -> int:
     ap.add_argument("--only", nargs="*", default=(), help="run only the cells whose label contains one of these, "
                                                          "e.g. 'set1 64x79x13|30|80|1000'")
     ap.add_argument("--samplers", nargs="*", default=None, help="run only these samplers (medial, sampling, offset)")
+    ap.add_argument("--also-rkga", type=int, nargs=3, default=None, metavar=("POP", "GENS", "STALL"),
+                    help="a second RKGA size solved in the same run on the same candidates (the GA-size check: "
+                         "--rkga 2000 240 0 --also-rkga 200 40 15)")
     args = ap.parse_args(argv)
     if args.summarise is None:
         old = [json.loads(x) for x in args.json.read_text().splitlines() if x.strip()] \
             if args.resume and args.json.exists() else []
         done = frozenset((r["cell"], r["sampler"], r["seed"]) for r in old)
         with args.json.open("a" if args.resume else "w") as log:
-            run(args.seeds, args.patches, args.ilp_time, log, done, tuple(args.rkga), args.only, args.samplers)
+            run(args.seeds, args.patches, args.ilp_time, log, done, tuple(args.rkga), args.only, args.samplers,
+                tuple(args.also_rkga) if args.also_rkga else None)
         files = [args.json]
     else:
         files = args.summarise

@@ -404,35 +404,43 @@ def fig_4_9_reading(rows: list[dict]) -> str:
 
 
 def ga_size_check() -> list[str]:
-    """The thesis's GA size (2,000 x 240, no stall) against the 200 x 40 of Fig. 4.9's runs, on the same
-    cells and seeds (the same candidates when greedy's cover and the candidate count agree)."""
+    """The thesis's GA size (sec. 4.2.2: 2,000 x 240, no stall) against the 200 x 40 (stall 15) of Fig.
+    4.9's runs, both solved in the same run on the same candidates (bench_fig49 --also-rkga), and
+    beside the Fig. 4.9 record's run of the same cell and seed (made by older code: the candidates
+    may differ, the last column says whether they do)."""
     pop, gens = thesis("Sec. 4.2.2 (the GA of Fig. 4.9)", "chapter 4's partial-SCP GA")[:2]
     if not all((RESULTS / name).exists() for name in SOURCES["fig49_ga"]):
         return ["Not run yet: no record " + ", ".join(f"`{n}`" for n in SOURCES["fig49_ga"]) + "."]
+    runs = [r for r in records("fig49_ga") if r.get("also_rkga")]
+    if not runs:
+        return ["No side-by-side GA-size runs in the record."]
     base = {run_key(r): r for r in records("fig49")}
-    pairs = [(base[run_key(r)], r) for r in records("fig49_ga") if run_key(r) in base]
-    if not pairs:
-        return ["No GA-size runs match the Fig. 4.9 record."]
+    small_label = _bench_fig49().size_label(runs[0]["also_rkga"])
     body, same = [], 0
-    for a, b in pairs:
-        alike = (a["candidates"], a["solvers"]["greedy"]["n"]) == (b["candidates"], b["solvers"]["greedy"]["n"])
+    for r in runs:
+        small, large, old = r["solvers"][small_label], r["solvers"]["rkga"], base.get(run_key(r))
+        alike = bool(old) and (old["candidates"], old["solvers"]["greedy"]["n"]) == (r["candidates"], r["solvers"]["greedy"]["n"])
         same += alike
-        ra, rb = a["solvers"]["rkga"], b["solvers"]["rkga"]
-        body.append([a["cell"].replace("|", " / "), a["sampler"], str(a["candidates"]), str(a["solvers"]["greedy"]["n"]),
-                     f"{ra['n']} ({fmt(ra['time_s'])} s)", f"{rb['n']} ({fmt(rb['time_s'])} s)",
-                     str(b["solvers"]["ilp"]["n"]), "yes" if alike else "no"])
-    small, large = [a["solvers"]["rkga"]["n"] for a, _ in pairs], [b["solvers"]["rkga"]["n"] for _, b in pairs]
-    sizes = {tuple(b.get("rkga_size", ())) for _, b in pairs}
+        body.append([r["cell"].replace("|", " / "), r["sampler"], str(r["candidates"]), str(r["solvers"]["greedy"]["n"]),
+                     f"{small['n']} ({fmt(small['time_s'])} s)", f"{large['n']} ({fmt(large['time_s'])} s)",
+                     str(r["solvers"]["ilp"]["n"]),
+                     (f"{old['solvers']['rkga']['n']}; " + ("same" if alike else "other") + " candidates / greedy cover")
+                     if old else "–"])
+    n_small = [r["solvers"][small_label]["n"] for r in runs]
+    n_large = [r["solvers"]["rkga"]["n"] for r in runs]
+    a, b = runs[0]["also_rkga"], runs[0]["rkga_size"]
     return table(["cell (set / fod / beta / candidates)", "sampler", "candidates", "greedy n",
-                  "rkga 200 x 40, stall 15: n (s)", f"rkga {pop:g} x {gens:g}, no stall: n (s)", f"ilp n ({pairs[0][1]['ilp_limit_s']:g} s)",
-                  "same candidates"], body) + [
-        "", f"On {len(pairs)} runs (seed 0; {same} with the same candidates, greedy's cover and count equal), "
-        f"the thesis's GA size (sec. 4.2.2) finds {sum(x < y for y, x in zip(small, large))} smaller, "
-        f"{sum(x == y for y, x in zip(small, large))} equal and {sum(x > y for y, x in zip(small, large))} larger "
-        f"covers than the 200 x 40 of the runs above (mean n {fmt(mean(small))} -> {fmt(mean(large))}), in a median "
-        f"{fmt(float(np.median([b['solvers']['rkga']['time_s'] for _, b in pairs])))} s per solve against "
-        f"{fmt(float(np.median([a['solvers']['rkga']['time_s'] for a, _ in pairs])))} s ({loads([b for _, b in pairs])}). "
-        f"Run sizes in the record: {sorted(sizes)}. " + sources_line("fig49_ga")]
+                  f"rkga {a[0]} x {a[1]}, stall {a[2]}: n (s)", f"rkga {pop:g} x {gens:g}, no stall: n (s)",
+                  f"ilp n ({runs[0]['ilp_limit_s']:g} s)", "Fig. 4.9 record's rkga n for this cell and seed"], body) + [
+        "", f"On {len(runs)} runs (seed 0; both GA sizes on the same candidates in each run), the thesis's GA size "
+        f"(sec. 4.2.2; rkga {b[0]} x {b[1]}) finds {sum(x < y for x, y in zip(n_large, n_small))} smaller, "
+        f"{sum(x == y for x, y in zip(n_large, n_small))} equal and {sum(x > y for x, y in zip(n_large, n_small))} "
+        f"larger covers than {a[0]} x {a[1]} (mean n {fmt(mean(n_small))} -> {fmt(mean(n_large))}; "
+        f"{fmt(mean([pct_fewer(x, y) for x, y in zip(n_large, n_small)]))} % fewer on average), in a median "
+        f"{fmt(float(np.median([r['solvers']['rkga']['time_s'] for r in runs])))} s per solve against "
+        f"{fmt(float(np.median([r['solvers'][small_label]['time_s'] for r in runs])))} s ({loads(runs)}). "
+        f"{same} of the {len(runs)} runs have the Fig. 4.9 record's candidate count and greedy cover (that "
+        "record was made by older code). " + sources_line("fig49_ga")]
 
 
 def chapter4_runtime() -> list[str]:

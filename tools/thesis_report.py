@@ -220,7 +220,7 @@ def _seeds_note(cell_runs: list[dict]) -> str:
     return f"{len(seeds)} seeds" + (" (" + ", ".join(f"{s} on {k}" for s, k in fewer) + ")" if fewer else "")
 
 
-def record_status(runs: list[dict], cells, seeds_asked: int = 10) -> str:
+def record_status(runs: list[dict], cells, seeds_asked: int = 10, expected=("lp-round", "ilp")) -> str:
     """How complete a table's record is: runs, seeds per (cell, sampler) and, per solver, how many of
     the runs hold it, so a partial record reads as partial (nothing is averaged over missing seeds)."""
     groups = {(r["cell"], r["sampler"]) for r in runs}
@@ -228,7 +228,7 @@ def record_status(runs: list[dict], cells, seeds_asked: int = 10) -> str:
     solvers = sorted({s for r in runs for s in r["solvers"]})
     have = {s: sum(1 for r in runs if s in r["solvers"]) for s in solvers}
     full = len(set(cells)) * len({r["sampler"] for r in runs}) * seeds_asked  # the table's cells, run or not
-    parts = [f"{s} {have[s]}" for s in solvers]
+    parts = [f"{s} {have[s]}" for s in solvers] + [f"{s} none yet" for s in expected if s not in have]
     return (f"Record: {len(runs)} runs of {len(groups)} (cell, sampler) pairs, {span(per_group)} seeds each "
             f"({seeds_asked} asked: {'complete' if len(runs) == full else f'partial, {len(runs)} of {full} runs'}); "
             f"runs per solver: {', '.join(parts)}. Means are over the runs a solver has; the seed counts beside "
@@ -716,9 +716,10 @@ def what_moved() -> list[str]:
               "(column above) and its aim follows the normals, which are now the area-weighted normals of the faces each patch covers ("
               f"{fidelity_note()}), where the remeshed patches' were tilted (issue 13 measured up to 91 degrees "
               "on buildings); how much of the offset columns' move this explains is not measured here. (3) The occluder changed: the old runs occluded with the remeshed patch surface "
-              "itself, the new ones with the real target, obstacles and ground. (4) The samplers and greedy give the same covers on the same "
-              "patches in the code of both record sets (checked below), so the greedy columns move only by "
-              "(1)-(3) (the RKGA is not checked this way: no record ran it on both sides of a code change); the ILP is issue 15's new one in the new records (and lp-round is new), "
+              "itself, the new ones with the real target, obstacles and ground. (4) Whether the samplers and greedy give the same covers "
+              "on the same patches in the code of both record sets is checked below on the runs both made; where "
+              "they do, the greedy columns move only by (1)-(3) (the RKGA is not checked this way: no record ran "
+              "it on both sides of a code change); the ILP is issue 15's new one in the new records (and lp-round is new), "
               "so \"vcpp best\" also moves by the solver. Table 5.2 like for like "
               "(`table_5_2_like.jsonl`) was already made on the real-surface patches and did not re-run. "
               + same_code() + sources_line("viewplan_old", "viewplan", "fig49_old", "fig49")]

@@ -148,3 +148,23 @@ def test_stages_show_meaning_unit_and_allowed_values(capsys):
     assert main(["stages", "platform", "multirotor"]) == 0
     out = " ".join(capsys.readouterr().out.split())
     assert "battery_reserve float, default 0.2, in [0, 1): share of battery_s" in out
+
+
+@pytest.mark.parametrize("table, line", [
+    ("camera", "  max_incidence_deg  float [deg], default 90.0, in (0, 90]: largest angle between"),
+    ("requirement", "  ratio         float, default 1.0, in (0, 1]: share of the patches"),
+    ("origin", "  lat_deg  float [deg], default (required), in [-90, 90]: latitude"),
+])
+def test_stages_lists_the_mission_tables_from_their_declarations(capsys, table, line):
+    """[camera], [requirement] and [origin] are listed like a stage's options, from the same
+    declarations that check them (one line per field, nothing invented)."""
+    from vcpp.model.camera_table import CameraTable
+    from vcpp.model.requirement import Requirement
+    from vcpp.model.scene import GeoOrigin
+
+    assert main(["stages", table]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith(f"mission table [{table}]: ") and any(l.startswith(line) for l in out.splitlines())
+    cls = {"camera": CameraTable, "requirement": Requirement, "origin": GeoOrigin}[table]
+    assert [l.split()[0] for l in out.splitlines()[1:]] == [f.name for f in dataclasses.fields(cls)]
+    assert main(["stages"]) == 0 and "mission tables: camera, requirement, origin" in capsys.readouterr().out

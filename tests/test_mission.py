@@ -46,13 +46,16 @@ def test_good_mission(tmp_path):
     (("ratio = 0.9", "ratio = 1.5"), "requirement.ratio: must be in (0, 1], got 1.5"),
     (("ratio = 0.9", "ratio = 0"), "requirement.ratio: must be in (0, 1], got 0"),
     (("depth_min_m = 1", "depth_min_m = 30"), "camera.depth_min_m: must be below depth_max_m"),
-    (("hfov_deg = 70", "fx_px = -1\nfy_px = 1\ncx_px = 1\ncy_px = 1"), "camera.fx_px: focal length must be positive"),
+    (("hfov_deg = 70", "fx_px = -1\nfy_px = 1\ncx_px = 1\ncy_px = 1"), "camera.fx_px: must be > 0 px, got -1.0"),
+    (("hfov_deg = 70", "hfov = 70"), "camera: unknown key 'hfov' (did you mean 'hfov_deg'?)"),
+    (("hfov_deg = 70", "hfov_deg = 180"), "camera.hfov_deg: must be in (0, 180) deg, got 180.0"),
+    (("ratio = 0.9", "ratio = 0.9\ngama = 2"), "requirement: unknown key 'gama' (allowed: multiplicity, ratio)"),
     (("seed = 4", "seed = 4\nsede = 3"), "sede: unknown top-level key"),
     (("multiplicity = 2", "multiplicity = 'two'"), "requirement.multiplicity: expected an integer, got 'two'"),
     (("multiplicity = 2", "multiplicity = 0"), "requirement.multiplicity: must be >= 1, got 0"),
     (("[sampler]\nname = \"offset\"", "[sampler]"), ""),
-    (("seed = 4", "seed = 4\n[origin]\nlon_deg = 24.9"), "origin.lat_deg: missing required key"),
-    (("seed = 4", "seed = 4\n[origin]\nlat_deg = 95\nlon_deg = 24.9"), "origin.lat_deg: must be in [-90, 90], got 95.0"),
+    (("seed = 4", "seed = 4\n[origin]\nlon_deg = 24.9"), "origin: missing required key 'lat_deg'"),
+    (("seed = 4", "seed = 4\n[origin]\nlat_deg = 95\nlon_deg = 24.9"), "origin.lat_deg: must be in [-90, 90] deg, got 95.0"),
 ])
 def test_bad_missions(tmp_path, edit, fragment):
     text = GOOD.replace(*edit)

@@ -30,7 +30,7 @@ from vcpp.errors import MissionError
 from vcpp.registry import did_you_mean
 
 __all__ = ["Annotated", "Check", "Ge", "Gt", "Interval", "LatLonDeg", "Le", "Len", "Lt", "MaxLen", "MinLen",
-           "OptionValueError", "Options", "PLAIN_FILE_NAME", "Unit", "check_declared", "option_docs", "option_help",
+           "OptionValueError", "Options", "PLAIN_FILE_NAME", "Unit", "check_declared", "check_table", "option_docs", "option_help",
            "parse_options"]
 
 O = TypeVar("O")
@@ -69,6 +69,15 @@ def check_declared(options: Options) -> None:
     """Raise ``OptionValueError`` for the first field whose value breaks its declared constraints."""
     for name, tp in _constrained_fields(type(options)):
         check_value(tp, getattr(options, name), name)
+
+
+def check_table(table: Any, where: str) -> None:
+    """``check_declared`` for a dataclass that is a mission table of its own ([camera],
+    [requirement], [origin]): a broken constraint is a MissionError naming ``where.key``."""
+    try:
+        check_declared(table)
+    except OptionValueError as exc:
+        raise MissionError(f"{where}.{exc.key}", exc.reason) from None
 
 
 @functools.cache

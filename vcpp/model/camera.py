@@ -4,45 +4,44 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Mapping
+from typing import Annotated, Any, Mapping
 
 import numpy as np
 
 from vcpp.errors import MissionError
+from vcpp.constraints import OptionValueError, check_value
+from vcpp.options import Ge, Gt, Interval, check_table
 
 FULL_FRAME_WIDTH_MM = 36.0
 FULL_FRAME_DIAGONAL_MM = math.hypot(36.0, 24.0)
 
+Pixels = Annotated[int, Gt(0)]
+FocalPx = Annotated[float, Gt(0)]
+FovDeg = Annotated[float, Interval(gt=0, lt=180)]
+Focal35mm = Annotated[float, Gt(0)]
+"""Ranges shared by the camera and its [camera] table (``vcpp.model.camera_table``)."""
+
 
 @dataclass(frozen=True, kw_only=True)
 class Camera:
-    """Pinhole intrinsics (OpenCV axes: x right, y down, z forward) plus the sensor's limits."""
+    """Pinhole intrinsics (OpenCV axes: x right, y down, z forward) plus the sensor's limits;
+    ranges declared on the fields, checked by ``check_table``."""
 
-    width_px: int
-    height_px: int
-    fx_px: float
-    fy_px: float
+    width_px: Pixels
+    height_px: Pixels
+    fx_px: FocalPx
+    fy_px: FocalPx
     cx_px: float
     cy_px: float
-    depth_min_m: float
+    depth_min_m: Annotated[float, Ge(0)]
     depth_max_m: float
-    max_incidence_rad: float
+    max_incidence_rad: Annotated[float, Interval(gt=0, le=math.pi / 2)]
 
     def __post_init__(self) -> None:
-        _check(self.width_px > 0 and self.height_px > 0, "width_px/height_px", "must be positive")
-        _check(self.fx_px > 0, "fx_px", f"focal length must be positive, got {self.fx_px}")
-        _check(self.fy_px > 0, "fy_px", f"focal length must be positive, got {self.fy_px}")
-        _check(self.depth_min_m >= 0, "depth_min_m", f"must be >= 0, got {self.depth_min_m}")
-        _check(
-            self.depth_min_m < self.depth_max_m,
-            "depth_min_m",
-            f"must be below depth_max_m ({self.depth_min_m} >= {self.depth_max_m})",
-        )
-        _check(
-            0 < self.max_incidence_rad <= math.pi / 2,
-            "max_incidence_deg",
-            f"must be in (0, 90], got {math.degrees(self.max_incidence_rad):g}",
-        )
+        check_table(self, "camera")
+        if not self.depth_min_m < self.depth_max_m:  # across fields
+            raise MissionError("camera.depth_min_m",
+                               f"must be below depth_max_m ({self.depth_min_m} >= {self.depth_max_m})")
 
     @property
     def K(self) -> np.ndarray:
@@ -62,11 +61,11 @@ class Camera:
     @classmethod
     def from_fov(cls, *, width_px: int, height_px: int, hfov_deg: float, vfov_deg: float | None = None, **limits: float) -> "Camera":
         """Square pixels unless both FOVs are given; principal point at the image centre."""
-        _check(0 < hfov_deg < 180, "hfov_deg", f"must be in (0, 180), got {hfov_deg}")
+        _declared(FovDeg, hfov_deg, "hfov_deg")
         fx = width_px / (2.0 * math.tan(math.radians(hfov_deg) / 2.0))
         fy = fx
         if vfov_deg is not None:
-            _check(0 < vfov_deg < 180, "vfov_deg", f"must be in (0, 180), got {vfov_deg}")
+            _declared(FovDeg, vfov_deg, "vfov_deg")
             fy = height_px / (2.0 * math.tan(math.radians(vfov_deg) / 2.0))
         return cls(width_px=width_px, height_px=height_px, fx_px=fx, fy_px=fy,
                    cx_px=width_px / 2.0, cy_px=height_px / 2.0, **limits)
@@ -74,7 +73,7 @@ class Camera:
     @classmethod
     def from_35mm(cls, *, width_px: int, height_px: int, focal_35mm_mm: float, **limits: float) -> "Camera":
         """35 mm-equivalent focal length, matched on the diagonal as the standard defines."""
-        _check(focal_35mm_mm > 0, "focal_35mm_mm", f"must be positive, got {focal_35mm_mm}")
+        _declared(Focal35mm, focal_35mm_mm, "focal_35mm_mm")
         diagonal_px = math.hypot(width_px, height_px)
         f_px = focal_35mm_mm * diagonal_px / FULL_FRAME_DIAGONAL_MM
         return cls(width_px=width_px, height_px=height_px, fx_px=f_px, fy_px=f_px,
@@ -96,6 +95,9 @@ class Camera:
         }
 
 
-def _check(ok: bool, key: str, message: str) -> None:
-    if not ok:
-        raise MissionError(f"camera.{key}", message)
+def _declared(tp: Any, value: Any, key: str) -> None:
+    """A constructor argument checked against its declared range (``Pixels``, ``FovDeg``, ...)."""
+    try:
+        check_value(tp, value, key)
+    except OptionValueError as exc:
+        raise MissionError(f"camera.{exc.key}", exc.reason) from None

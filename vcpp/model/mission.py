@@ -11,7 +11,7 @@ from vcpp.errors import InputFileError, MissionError
 from vcpp.model.camera import Camera
 from vcpp.model.requirement import Requirement
 from vcpp.model.scene import GeoOrigin
-from vcpp.options import coerce
+from vcpp.options import coerce, parse_options
 
 STAGE_KEYS = ("target", "patches", "sampler", "visibility", "solver", "platform")
 DEFAULT_STAGES = {"patches": "uniform", "visibility": "pinhole", "solver": "greedy",
@@ -75,14 +75,7 @@ def parse_mission(raw: Mapping[str, Any], path: Path) -> Mission:
     if "camera" not in raw:
         raise MissionError("camera", "missing [camera] table")
     camera = Camera.from_table(_table(raw, "camera"))
-    req = _table(raw, "requirement")
-    for key in req:
-        if key not in ("multiplicity", "ratio"):
-            raise MissionError(f"requirement.{key}", "unknown key (allowed: multiplicity, ratio)")
-    requirement = Requirement(
-        multiplicity=coerce(int, req.get("multiplicity", 1), "requirement.multiplicity"),
-        ratio=coerce(float, req.get("ratio", 1.0), "requirement.ratio"),
-    )
+    requirement = parse_options(Requirement, _table(raw, "requirement"), "requirement")
     stages = {k: _stage(raw, k) for k in STAGE_KEYS}
     outputs = _stage_list(raw, "outputs", [{"name": n} for n in DEFAULT_OUTPUTS])
     checks = _stage_list(raw, "checks", [])
@@ -121,24 +114,4 @@ def _stage_list(raw: Mapping[str, Any], key: str, default: list) -> tuple[StageS
 
 
 def _origin(raw: Mapping[str, Any]) -> GeoOrigin | None:
-    if "origin" not in raw:
-        return None
-    table = _table(raw, "origin")
-    allowed = {"lat_deg", "lon_deg", "alt_m", "alt_ref"}
-    for key in table:
-        if key not in allowed:
-            raise MissionError(f"origin.{key}", f"unknown key (allowed: {', '.join(sorted(allowed))})")
-    for key in ("lat_deg", "lon_deg"):
-        if key not in table:
-            raise MissionError(f"origin.{key}", "missing required key")
-    lat = coerce(float, table["lat_deg"], "origin.lat_deg")
-    lon = coerce(float, table["lon_deg"], "origin.lon_deg")
-    if not -90 <= lat <= 90:
-        raise MissionError("origin.lat_deg", f"must be in [-90, 90], got {lat}")
-    if not -180 <= lon <= 180:
-        raise MissionError("origin.lon_deg", f"must be in [-180, 180], got {lon}")
-    ref = table.get("alt_ref", "ellipsoid")
-    if ref not in ("ellipsoid", "amsl"):
-        raise MissionError("origin.alt_ref", f"must be 'ellipsoid' or 'amsl', got {ref!r}")
-    return GeoOrigin(lat_deg=lat, lon_deg=lon, alt_m=coerce(float, table.get("alt_m", 0.0), "origin.alt_m"),
-                     alt_ref=ref)
+    return parse_options(GeoOrigin, _table(raw, "origin"), "origin") if "origin" in raw else None

@@ -4,21 +4,23 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from vcpp.errors import MissionError
+from vcpp.options import Annotated, Ge, Interval, check_table
 
 
 @dataclass(frozen=True, kw_only=True)
 class Requirement:
-    """``multiplicity`` (gamma) views per patch on at least ``ratio`` (delta) of the patches."""
+    """How often the patches must be seen: multiplicity (gamma) views per patch on at least a
+    share ratio (delta) of the patches.
 
-    multiplicity: int = 1
-    ratio: float = 1.0
+    Also the mission's [requirement] table: its ranges are declared and checked by ``check_table``."""
+
+    multiplicity: Annotated[int, Ge(1)] = 1
+    """views each counted patch needs (the thesis's gamma)"""
+    ratio: Annotated[float, Interval(gt=0, le=1)] = 1.0
+    """share of the patches that must get them (the thesis's delta)"""
 
     def __post_init__(self) -> None:
-        if self.multiplicity < 1:
-            raise MissionError("requirement.multiplicity", f"must be >= 1, got {self.multiplicity}")
-        if not 0.0 < self.ratio <= 1.0:
-            raise MissionError("requirement.ratio", f"must be in (0, 1], got {self.ratio}")
+        check_table(self, "requirement")
 
     def patches_needed(self, n_patches: int) -> int:
         """How many patches must reach the multiplicity (rounded up, with a float-safe margin)."""

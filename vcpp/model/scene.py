@@ -4,20 +4,31 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any, Literal, Mapping
+from typing import Annotated, Any, Literal, Mapping
 
 import numpy as np
 import trimesh
 
+from vcpp.options import Interval, check_table
+
 
 @dataclass(frozen=True, kw_only=True)
 class GeoOrigin:
-    """Geodetic origin of the local ENU frame; ``alt_ref`` says what ``alt_m`` is measured from."""
+    """Geodetic origin of the local east-north-up frame; alt_ref says what alt_m is measured from.
 
-    lat_deg: float
-    lon_deg: float
+    Also the mission's [origin] table: its ranges are declared and checked by ``check_table``."""
+
+    lat_deg: Annotated[float, Interval(ge=-90, le=90)]
+    """latitude of the local frame's origin"""
+    lon_deg: Annotated[float, Interval(ge=-180, le=180)]
+    """longitude of the local frame's origin"""
     alt_m: float = 0.0
+    """altitude of the origin (local z = 0)"""
     alt_ref: Literal["ellipsoid", "amsl"] = "ellipsoid"
+    """what alt_m is measured from: the WGS-84 ellipsoid or mean sea level (EGM96 geoid)"""
+
+    def __post_init__(self) -> None:
+        check_table(self, "origin")
 
     def to_dict(self) -> dict[str, Any]:
         return {"origin_lat_deg": self.lat_deg, "origin_lon_deg": self.lon_deg,

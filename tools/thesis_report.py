@@ -101,8 +101,12 @@ def unite(files) -> list[dict]:
                 continue
             run = json.loads(line)
             key = run_key(run)
-            if key in runs:
-                runs[key] = {**runs[key], "solvers": {**runs[key]["solvers"], **run["solvers"]}}
+            if key in runs:  # a solver label both files hold keeps its first result; the later one is kept aside
+                first = runs[key]
+                again = {k: v for k, v in run["solvers"].items() if k in first["solvers"]}
+                fresh = {k: v for k, v in run["solvers"].items() if k not in first["solvers"]}
+                runs[key] = {**first, "solvers": {**first["solvers"], **fresh},
+                             "repeated": {**first.get("repeated", {}), **again}}
             else:
                 runs[key] = run
     return list(runs.values())
@@ -229,10 +233,14 @@ def record_status(runs: list[dict], cells, seeds_asked: int = 10, expected=("lp-
     have = {s: sum(1 for r in runs if s in r["solvers"]) for s in solvers}
     full = len(set(cells)) * len({r["sampler"] for r in runs}) * seeds_asked  # the table's cells, run or not
     parts = [f"{s} {have[s]}" for s in solvers] + [f"{s} none yet" for s in expected if s not in have]
+    again = [(r["solvers"][k]["n"], v["n"]) for r in runs for k, v in r.get("repeated", {}).items()]
+    repeat = (f" A solver run again in a later pass on the same instance (an instance check) gives the same "
+              f"cover size in {sum(a == b for a, b in again)} of {len(again)} runs (the first pass's is used)."
+              if again else "")
     return (f"Record: {len(runs)} runs of {len(groups)} (cell, sampler) pairs, {span(per_group)} seeds each "
             f"({seeds_asked} asked: {'complete' if len(runs) == full else f'partial, {len(runs)} of {full} runs'}); "
             f"runs per solver: {', '.join(parts)}. Means are over the runs a solver has; the seed counts beside "
-            "them say where that is fewer than the cell's.")
+            "them say where that is fewer than the cell's." + repeat)
 
 
 def _ch3_runs(kind: str, table_no: str) -> list[dict]:

@@ -88,3 +88,13 @@ def test_a_partial_record_says_so_and_counts_seeds_per_solver():
     assert "partial, 4 of 20 runs" in status and "greedy 4, ilp 2" in status
     assert report._seeds_note(runs) == "4 seeds (ilp on 2)"
     assert report._best(runs, 100.0) == (23.0, "dilation + ilp, 2 of 4 seeds")
+
+
+def test_a_solver_in_both_passes_keeps_the_first_and_is_counted(tmp_path):
+    run = {"table": "3.3", "cell": "(50, 90)", "sampler": "dilation", "seed": 0, "patches": 2999}
+    _write(tmp_path / "a.jsonl", [{**run, "solvers": {"greedy": {"n": 32, "delta": 1.0, "met": True}}}])
+    _write(tmp_path / "b.jsonl", [{**run, "solvers": {"greedy": {"n": 33, "delta": 1.0, "met": True},
+                                                      "ilp": {"n": 23, "delta": 1.0, "met": True}}}])
+    (united,) = report.unite([tmp_path / "a.jsonl", tmp_path / "b.jsonl"])
+    assert united["solvers"]["greedy"]["n"] == 32 and united["repeated"]["greedy"]["n"] == 33
+    assert "same cover size in 0 of 1 runs" in report.record_status([united], ["(50, 90)"])

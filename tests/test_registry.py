@@ -124,3 +124,13 @@ def test_a_command_may_leave_out_plan_mission():
     new = type("Up", (), {"name": "up", "help": "send it", "Options": Options,
                           "add_arguments": lambda self, parser: None, "run": lambda self, problem, ctx: 0})
     Registry("commands").add(new)
+
+
+def test_a_patcher_of_the_old_shape_is_refused_with_what_vcpp_passes():
+    """patch(scene, ctx) has as many parameters as patch(problem, ctx): the former names are refused."""
+    old = type("Old", (), {"name": "old", "Options": Options, "patch": lambda self, scene, ctx: None})
+    with pytest.raises(PluginError, match=r"^plugin 'p1': patcher 'old' .* patch\(scene, ctx\) where vcpp calls "
+                                          r"patch\(problem, ctx\)"):
+        Registry("patchers")._as_plugin("p1").add(old)
+    Registry("patchers").add(type("New", (), {"name": "new", "Options": Options,
+                                              "patch": lambda self, problem, ctx: None}))

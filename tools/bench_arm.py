@@ -31,7 +31,7 @@ from vcpp.model.requirement import Requirement
 from vcpp.options import parse_options
 from vcpp.plugins import load_plugins
 from vcpp.pipeline import resolve_uses
-from vcpp.stages import CoverProblem, SamplingProblem, StageContext, tour_time_s, visibility_matrix
+from vcpp.stages import CoverProblem, PatchProblem, SamplingProblem, StageContext, tour_time_s, visibility_matrix
 
 ROOT = Path(__file__).resolve().parents[1]
 MESHES = ROOT.parent / "shared" / "data" / "meshes"
@@ -98,7 +98,7 @@ def prepare(plugins, case: dict, sampled: int, patches_n: int, seed: int, cache:
         "file": case["file"], "size_m": list(case["size"]), "rotate_deg": list(case["rot"]),
         "table_xy_m": [case["table"][0], 0.0], "table_radius_m": case["table"][1], "table_height_m": case["table"][2]})
     scene = target.build(ctx)
-    patches = stage(plugins, "patchers", "uniform", {"target_patches": patches_n}).patch(scene, ctx)
+    patches = stage(plugins, "patchers", "uniform", {"target_patches": patches_n}).patch(PatchProblem(scene=scene), ctx)
     platform_opts = {"tool_rpy_deg": [0.0, -30.0, 0.0], "inspection_s": 1.0,
                      "cluster_size": max(SWEEP_FIXED), "equal_clusters": False}
     if case["tt"]:

@@ -34,7 +34,7 @@ def uav_problem(path: Path, seed: int, plugins, overrides: dict | None = None, r
     (``requirement``: a vcpp Requirement replacing the mission's)."""
     from vcpp import pipeline
     from vcpp.model.mission import load_mission
-    from vcpp.stages import SamplingProblem, visibility_matrix
+    from vcpp.stages import PatchProblem, SamplingProblem, visibility_matrix
 
     mission = dataclasses.replace(load_mission(path), seed=seed)
     if requirement is not None:
@@ -44,7 +44,7 @@ def uav_problem(path: Path, seed: int, plugins, overrides: dict | None = None, r
         stages[kind] = type(stages[kind])(dataclasses.replace(stages[kind].options, **options))
     ctx = pipeline.context(mission)
     scene = pipeline.build_scene(mission, stages, ctx)
-    patches = stages["patches"].patch(scene, ctx)
+    patches = stages["patches"].patch(PatchProblem(scene=scene), ctx)
     platform = stages["platform"]
     sampling = SamplingProblem(scene=scene, patches=patches, camera=mission.camera,
                                requirement=mission.requirement,

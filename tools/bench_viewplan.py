@@ -33,7 +33,7 @@ from vcpp.model.plan import Coverage
 from vcpp.model.requirement import Requirement
 from vcpp.model.viewpoints import Viewpoints
 from vcpp.plugins import load_plugins
-from vcpp.stages import CoverProblem, SamplingProblem, visibility_matrix
+from vcpp.stages import CoverProblem, PatchProblem, SamplingProblem, visibility_matrix
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = Path(os.environ.get("VCPP_DATA", ROOT.parent / "shared" / "data"))  # a worktree sets it
@@ -66,7 +66,7 @@ def stage(kind: str, name: str, options: dict):
 def build(target: str, options: dict, patches: int):
     ctx = testing.context(0, mission_dir=ROOT / "missions")
     scene = stage("targets", target, options).build(ctx)
-    pts = stage("patchers", "uniform", {"target_patches": patches}).patch(scene, ctx)
+    pts = stage("patchers", "uniform", {"target_patches": patches}).patch(PatchProblem(scene=scene), ctx)
     return scene, pts
 
 

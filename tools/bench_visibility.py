@@ -35,7 +35,7 @@ from vcpp.model.camera import Camera
 from vcpp.model.requirement import Requirement
 from vcpp.model.viewpoints import Viewpoints
 from vcpp.plugins import load_plugins
-from vcpp.stages import SamplingProblem, visibility_matrix
+from vcpp.stages import PatchProblem, SamplingProblem, visibility_matrix
 from vcpp.testing import context, instantiate
 
 
@@ -45,7 +45,7 @@ def build(plugins):
     target = instantiate(plugins.targets.get("boxes"), {"boxes": [
         {"size_m": [40, 30, 60]}, {"size_m": [30, 20, 20], "center_xy_m": [30, 0]}]})
     scene = target.build(ctx)
-    patches = instantiate(plugins.patchers.get("uniform"), {"target_patches": 2500}).patch(scene, ctx)
+    patches = instantiate(plugins.patchers.get("uniform"), {"target_patches": 2500}).patch(PatchProblem(scene=scene), ctx)
     camera = Camera.from_35mm(width_px=3000, height_px=2000, focal_35mm_mm=20.0, depth_min_m=1.0,
                               depth_max_m=50.0, max_incidence_rad=math.radians(80.0))
     platform = instantiate(plugins.platforms.get("multirotor"), {"clearance_m": 2.0})
@@ -120,7 +120,7 @@ def build_row(plugins, buildings: int):
         boxes.append(box)
     scene = Scene(targets=tuple(boxes), obstacles=(), ground_z_m=0.0,
                   target_names=tuple(f"b{i}" for i in range(buildings)))
-    patches = instantiate(plugins.patchers.get("uniform"), {"target_patches": 600 * buildings}).patch(scene, ctx)
+    patches = instantiate(plugins.patchers.get("uniform"), {"target_patches": 600 * buildings}).patch(PatchProblem(scene=scene), ctx)
     camera = Camera.from_35mm(width_px=3000, height_px=2000, focal_35mm_mm=20.0, depth_min_m=1.0,
                               depth_max_m=30.0, max_incidence_rad=math.radians(80.0))
     platform = instantiate(plugins.platforms.get("multirotor"), {"clearance_m": 3.0})

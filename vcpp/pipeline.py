@@ -20,7 +20,7 @@ from vcpp.plugins import Plugins, load_plugins
 from vcpp.progress import Progress
 from vcpp.registry import Registry
 from vcpp.kinds import BY_TABLE
-from vcpp.stages import (CoverProblem, MissionProblem, SamplingProblem, StageContext, prepare, realisable, sampling_rounds,
+from vcpp.stages import (CoverProblem, MissionProblem, PatchProblem, SamplingProblem, StageContext, prepare, realisable, sampling_rounds,
                          visibility_matrix)
 from vcpp.stages.base import uses_of
 from vcpp.stages.protocol import capability
@@ -164,7 +164,7 @@ def view_plan(mission: Mission, stages: dict[str, Any], scene, ctx: StageContext
     """Patches, candidates, visibility, selection (and the travel model a sequencing solver
     used) for ``scene``: everything of a run between the target and the route."""
     with timer("patches"):
-        patches = stages["patches"].patch(scene, ctx)
+        patches = stages["patches"].patch(PatchProblem(scene=scene), ctx)
     if len(patches) == 0:
         raise StageError("the target has no patches to cover (all faces excluded?)")
     platform = stages["platform"]

@@ -26,7 +26,7 @@ from vcpp.model.requirement import Requirement
 from vcpp.model.scene import Scene
 from vcpp.model.viewpoints import Viewpoints
 from vcpp.options import option_docs, parse_options
-from vcpp.stages import (HOME, CheckReport, CoverProblem, SamplingProblem, Selection, StageContext, Visibility,
+from vcpp.stages import (HOME, CheckReport, CoverProblem, PatchProblem, SamplingProblem, Selection, StageContext, Visibility,
                          VisibilityProblem, export_plan, prepare, realisable, run_check, visibility_matrix)
 from vcpp.stages.base import uses_of
 from vcpp.stages.protocol import capability, mismatches
@@ -124,7 +124,7 @@ def problem_from_mission(path: Path, registries) -> SmallProblem:
     kinds = ("target", "patches", "sampler", "visibility", "platform")
     stages = {k: make_stage(registries[KIND_REGISTRY[k]], mission.stages[k]) for k in kinds}
     scene = build_scene(mission, stages, ctx)
-    patches = stages["patches"].patch(scene, ctx)
+    patches = stages["patches"].patch(PatchProblem(scene=scene), ctx)
     platform = stages["platform"]
     prepare(platform, scene, ctx)
     small = SmallProblem(scene=scene, patches=patches, camera=mission.camera, requirement=mission.requirement,
@@ -141,7 +141,7 @@ def small_problem(registries, seed: int = 0) -> SmallProblem:
     the multirotor platform: built from the first-party stages looked up by name."""
     ctx = context(seed)
     scene = instantiate(registries["targets"].get("box"), {"size_m": [12.0, 16.0, 9.0]}).build(ctx)
-    patches = instantiate(registries["patchers"].get("uniform"), {"target_patches": 300}).patch(scene, ctx)
+    patches = instantiate(registries["patchers"].get("uniform"), {"target_patches": 300}).patch(PatchProblem(scene=scene), ctx)
     camera = Camera.from_fov(width_px=640, height_px=480, hfov_deg=70.0, depth_min_m=1.0,
                              depth_max_m=25.0, max_incidence_rad=math.radians(75.0))
     requirement = Requirement(multiplicity=1, ratio=1.0)
@@ -178,7 +178,7 @@ def check_target(cls: type, ctx: StageContext | None = None) -> Scene:
 
 def check_patcher(cls: type, scene: Scene, ctx: StageContext | None = None) -> Patches:
     check_shape(cls, "patchers", "P0")
-    patches = instantiate(cls).patch(scene, ctx or context())
+    patches = instantiate(cls).patch(PatchProblem(scene=scene), ctx or context())
     if not isinstance(patches, Patches) or len(patches) == 0:
         _fail("P1", cls, "patch() must return non-empty Patches")
     if not np.allclose(np.linalg.norm(patches.normals, axis=1), 1.0, atol=1e-6):

@@ -13,7 +13,7 @@ from vcpp.errors import StageError
 from vcpp.model.patches import Patches, PatchSurface
 from vcpp.model.scene import Scene
 from vcpp.options import Annotated, Ge, Gt, Interval, Options
-from vcpp.stages import StageBase, StageContext
+from vcpp.stages import PatchProblem, StageBase, StageContext
 
 from vcpp_patches.enclosed import enclosed_pieces
 from vcpp_patches.fidelity import fidelity
@@ -58,8 +58,9 @@ class UniformPatcher(StageBase):
             if self.edge_m is None and self.target_patches is None:
                 raise ValueError("target_patches: give edge_m or target_patches for the patch size")
 
-    def patch(self, scene: Scene, ctx: StageContext) -> Patches:
-        o = self.options
+    def patch(self, problem: PatchProblem, ctx: StageContext) -> Patches:
+        """Equal-area patches of ``problem.scene``'s targets, each within one smooth region."""
+        o, scene = self.options, problem.scene
         kept_guess = sum(m.area for m in scene.targets)
         patch_m2 = self._patch_area(kept_guess)
         piece_edge = math.sqrt(4.0 * patch_m2 / math.sqrt(3.0)) / PIECES_PER_EDGE

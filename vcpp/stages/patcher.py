@@ -2,18 +2,30 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import ClassVar, Protocol
 
 from vcpp.model.patches import Patches
 from vcpp.model.scene import Scene
 from vcpp.options import Options
 from vcpp.stages.base import StageContext
+from vcpp.stages.protocol import was
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class PatchProblem:
+    """What a patcher works from: the scene, whose targets' surface it divides (obstacles are
+    not patched)."""
+
+    scene: Scene
 
 
 class Patcher(Protocol):
     name: ClassVar[str]
     Options: ClassVar[type[Options]]
 
-    def patch(self, scene: Scene, ctx: StageContext) -> Patches:
-        """Patches covering ``scene.targets`` (outward normals, part index per patch)."""
+    @was("scene", "ctx")
+    def patch(self, problem: PatchProblem, ctx: StageContext) -> Patches:
+        """Patches covering ``problem.scene.targets`` (outward normals, part index per patch)."""
         ...
+

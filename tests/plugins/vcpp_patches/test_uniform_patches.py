@@ -7,6 +7,7 @@ import shapely
 import trimesh
 
 from vcpp.model.scene import Scene
+from vcpp.stages import PatchProblem
 from vcpp.testing import context, instantiate
 from vcpp_patches.uniform import UniformPatcher
 
@@ -18,7 +19,7 @@ def box_scene():
 
 
 def patch(scene, **options):
-    return instantiate(UniformPatcher, options).patch(scene, context())
+    return instantiate(UniformPatcher, options).patch(PatchProblem(scene=scene), context())
 
 
 def on_surface_m(mesh, points):

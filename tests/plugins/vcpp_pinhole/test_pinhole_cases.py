@@ -10,7 +10,7 @@ from vcpp.model.camera import Camera
 from vcpp.model.patches import Patches
 from vcpp.model.scene import Scene
 from vcpp.model.viewpoints import Viewpoints
-from vcpp.stages import visibility_matrix
+from vcpp.stages import PatchProblem, visibility_matrix
 from vcpp.testing import context, instantiate
 from vcpp_pinhole.pinhole import PinholeVisibility
 
@@ -111,7 +111,7 @@ def _surface_case(target, ground_z_m=0.0, **patch_options):
     from vcpp_patches.uniform import UniformPatcher
 
     scene = Scene(targets=(target,), ground_z_m=ground_z_m)
-    return scene, instantiate(UniformPatcher, patch_options).patch(scene, context())
+    return scene, instantiate(UniformPatcher, patch_options).patch(PatchProblem(scene=scene), context())
 
 
 def _seen(scene, surface_patches, eyes, test="centre"):

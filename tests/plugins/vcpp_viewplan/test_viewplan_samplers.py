@@ -9,7 +9,7 @@ import trimesh
 from vcpp import testing
 from vcpp.model.camera import Camera
 from vcpp.model.requirement import Requirement
-from vcpp.stages import SamplingProblem
+from vcpp.stages import PatchProblem, SamplingProblem
 
 from vcpp_viewplan.dilation import DilationSampler
 from vcpp_viewplan.medial import MedialSampler
@@ -23,7 +23,7 @@ def world(plugins):
     ctx = testing.context(0)
     scene = testing.instantiate(plugins.targets.get("box"), {"size_m": [20.0, 30.0, 15.0],
                                                           "obstacles": [OBSTACLE]}).build(ctx)
-    patches = testing.instantiate(plugins.patchers.get("uniform"), {"target_patches": 400}).patch(scene, ctx)
+    patches = testing.instantiate(plugins.patchers.get("uniform"), {"target_patches": 400}).patch(PatchProblem(scene=scene), ctx)
     camera = Camera.from_fov(width_px=800, height_px=600, hfov_deg=70.0, depth_min_m=D_MIN,
                              depth_max_m=D_MAX, max_incidence_rad=math.radians(80.0))
     platform = testing.instantiate(plugins.platforms.get("multirotor"), {"clearance_m": 0.5, "min_altitude_m": 1.0})

@@ -571,12 +571,14 @@ def cap_sweep(plugins, args, ga: dict, preps: dict, save, out: dict) -> dict:
 
 
 def chosen_caps(sweep: dict) -> dict:
-    """{"fixed": cap, "angle": cap} from sweep records (the defaults where a kind was not swept)."""
-    caps = {"fixed": FIXED_CLUSTER, "angle": IK_PER_ANGLE}
+    """{"fixed": cap, "angle": cap} from sweep records (the defaults where a kind was not swept);
+    where several cases of a kind were swept, the largest of their chosen caps (no swept case
+    gets fewer joint vectors than its own sweep chose)."""
+    chosen = {}
     for name, rec in sweep.items():
         if "chosen" in rec:
-            caps["angle" if CASES[name]["tt"] else "fixed"] = rec["chosen"]
-    return caps
+            chosen.setdefault("angle" if CASES[name]["tt"] else "fixed", []).append(rec["chosen"])
+    return {"fixed": FIXED_CLUSTER, "angle": IK_PER_ANGLE} | {kind: max(caps) for kind, caps in chosen.items()}
 
 
 def get_prep(plugins, preps: dict, name: str, args) -> dict:

@@ -48,7 +48,8 @@ FULL_IK = ["rkga-scgtsp", "cover-lkh-ls"]
 # front (sec. 8.4.1), HS/LS. The thesis's objects are not published: stand-ins of those bounding
 # boxes are the fandisk (ch. 7 object 1, ch. 8 object 1), the bunny (ch. 7 object 2, ch. 8 objects
 # 2 and 4) and the featuretype part (ch. 8 object 3). delta = 99.5 % (Tables 7.1 and 8.1) for
-# every case; where the candidate set cannot reach it, the largest ratio it reaches (recorded).
+# every case, of the coverable surface (the patches the case's candidates together see; both
+# recorded, see ``reachable_ratio``).
 CASES = {
     "fixed-fandisk": dict(file=FANDISK, size=(0.24, 0.47, 0.30), rot=(0, 0, 90), table=(0.9, 0.3, 0.7), tt=None,
                           ratio=0.995),
@@ -170,10 +171,12 @@ def capped_travel(platform, scene, cands, ctx, cap: int, cache: dict | None = No
                      cache=setup.motion_cache if cache is None else cache)
 
 
-def reachable_ratio(vis, wanted: float) -> float:
-    """``wanted``, or the largest ratio (in 0.1 % steps) that all candidates together reach."""
+def reachable_ratio(vis, wanted: float) -> tuple[float, float]:
+    """(ratio of all patches to cover, coverable ratio): delta = ``wanted`` of the coverable
+    surface, the patches that the candidates together see (a stand-in part's underside at the
+    table top, e.g. the bunny's, is seen by no admissible pose; the thesis counts no such patches)."""
     union = Coverage.of(vis, np.arange(vis.shape[0]), Requirement(multiplicity=1, ratio=1.0)).covered_ratio
-    return wanted if union >= wanted else float(np.floor(union * 1000.0) / 1000.0)
+    return round(wanted * union, 4), float(union)
 
 
 def cell_inputs(plugins, prep: dict, size: int, wanted: float) -> dict:
@@ -185,8 +188,9 @@ def cell_inputs(plugins, prep: dict, size: int, wanted: float) -> dict:
         t0 = time.perf_counter()
         vis = visibility_matrix(stage(plugins, "visibility_models", "pinhole", {}), prep["scene"], prep["patches"],
                                 CAMERA, cands, prep["ctx"])
-        prep["cells"][size] = dict(cands=cands, vis=vis, visibility_s=time.perf_counter() - t0,
-                                   requirement=Requirement(multiplicity=1, ratio=reachable_ratio(vis, wanted)))
+        ratio, coverable = reachable_ratio(vis, wanted)
+        prep["cells"][size] = dict(cands=cands, vis=vis, visibility_s=time.perf_counter() - t0, coverable=coverable,
+                                   delta=wanted, requirement=Requirement(multiplicity=1, ratio=ratio))
     return prep["cells"][size]
 
 
@@ -217,7 +221,8 @@ def run_cell_trial(plugins, prep: dict, name: str, size: int, trial: int, args, 
                   "nodes_full_ik": int(len(full.node_candidate)), "full_ik_cap": cap,
                   "full_ik_cap_per": "table angle" if case["tt"] else "viewpoint",
                   "visibility_s": cell["visibility_s"], "travel_model_s": travel_s,
-                  "ratio": cell["requirement"].ratio, "ga": dict(ga), "sampled": prep["sampled"],
+                  "ratio": cell["requirement"].ratio, "delta_of_coverable": cell["delta"],
+                  "coverable": cell["coverable"], "ga": dict(ga), "sampled": prep["sampled"],
                   "valid": int(len(prep["valid"])), "timings": prep["timings"], "commit": COMMIT,
                   "shared_with_other_speed": bool(case["tt"]) and "clusters, visibility and motions"})
     entry.setdefault("solvers", {}), entry.setdefault("solvers_full_ik", {})
@@ -324,6 +329,14 @@ def gains(results: dict) -> str:
     return "\n".join(lines)
 
 
+def delta_text(rec: dict) -> str:
+    """The covered share asked: of the coverable surface (and that of all patches), or of all patches
+    in records from before ``delta_of_coverable``."""
+    if "coverable" not in rec:
+        return f"{100 * rec['ratio']:.1f} % of all patches"
+    return f"{100 * rec['delta_of_coverable']:.1f} % of {100 * rec['coverable']:.1f} % coverable"
+
+
 def full_ik_table(results: dict) -> str:
     """Per case and size: cycle time on the thesis's clusters vs on the full IK set (%)."""
     lines = ["| case | candidates | delta | nodes (one IK / full IK) | GA-SCTSP / SC-GTSP, one IK | rkga-scgtsp, full IK | change "
@@ -343,7 +356,7 @@ def full_ik_table(results: dict) -> str:
                 thesis = "rkga-scgtsp"
             a, b = one.get(thesis, {}), full.get("rkga-scgtsp", {})
             c, d = one.get("cover-lkh-ls", {}), full.get("cover-lkh-ls", {})
-            lines.append(f"| {case} | {s['candidates']} | {100 * s['ratio']:.1f} % | {s['nodes']} / {s.get('nodes_full_ik', 'n/a')} "
+            lines.append(f"| {case} | {s['candidates']} | {delta_text(s)} | {s['nodes']} / {s.get('nodes_full_ik', 'n/a')} "
                          f"| {thesis} {cell(a)} | {cell(b)} | {change(a, b)} | {cell(c)} | {cell(d)} | {change(c, d)} |")
     return "\n".join(lines)
 
@@ -352,7 +365,7 @@ def cap_table(sweep: dict) -> str:
     """Per swept case and cap: nodes, bound table, cycle time and planning time per solver."""
     lines = []
     for name, rec in sweep.items():
-        lines += [f"\n**{name}**, {rec['candidates']} candidates, delta {100 * rec['ratio']:.1f} %, cap per "
+        lines += [f"\n**{name}**, {rec['candidates']} candidates, delta {delta_text(rec)}, cap per "
                   f"{rec['cap_per']}, {rec['trials']} trial(s), GA {rec['ga']['population']} x "
                   f"{rec['ga']['generations']}; chosen: **{rec.get('chosen', 'n/a')}** (load {rec['load_start']:.1f}"
                   f"-{rec.get('load_end', float('nan')):.1f}){' — cut: ' + rec['cut'] if rec.get('cut') else ''}\n",
@@ -548,6 +561,7 @@ def cap_sweep(plugins, args, ga: dict, preps: dict, save, out: dict) -> dict:
         print(f"{name}: cap sweep at {args.sweep_size} candidates (cluster sizes at cap {max(caps)}: "
               f"mean {sizes.mean():.1f}, max {sizes.max()})", flush=True)
         rec = {"candidates": args.sweep_size, "sampled": prep["sampled"], "ratio": cell["requirement"].ratio,
+               "delta_of_coverable": cell["delta"], "coverable": cell["coverable"],
                "trials": args.sweep_trials, "ga": dict(ga), "cap_per": "table angle" if case["tt"] else "viewpoint",
                "cluster_sizes_at_largest_cap": {"mean": float(sizes.mean()), "max": int(sizes.max()),
                                                 "at_cap": int(np.sum(sizes >= max(caps) * (5 if case["tt"] else 1)))},

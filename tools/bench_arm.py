@@ -324,8 +324,9 @@ def gains(results: dict) -> str:
             base = ", ".join(f"{k} {100 * (v['T_avg'] - t) / v['T_avg']:+.1f}%" for k, v in r.items()
                              if k not in (thesis, "cover-lkh-ls"))
             ours = r.get("cover-lkh-ls")
-            mine = f"; cover-lkh-ls vs {thesis}: {100 * (t - ours['T_avg']) / t:+.1f}%" if ours else ""
-            lines.append(f"- {case} {s['candidates']}: {thesis} shorter than {base}{mine}")
+            mine = f"cover-lkh-ls shorter than {thesis} by {100 * (t - ours['T_avg']) / t:+.1f}%" if ours else ""
+            lines.append(f"- {case} {s['candidates']}: " + "; ".join(
+                ([f"{thesis} shorter than {base}"] if base else []) + ([mine] if mine else [])))
     return "\n".join(lines)
 
 
@@ -384,6 +385,102 @@ def cap_table(sweep: dict) -> str:
     return "\n".join(lines)
 
 
+ARM_BLOCK = "bench-arm"
+"""BENCHMARKS.md block that ``--format RECORDS... --into BENCHMARKS.md`` rewrites."""
+
+
+def load_records(paths: list[Path]) -> tuple[dict, dict, dict]:
+    """(cases, cap sweeps, interpolation cycles) united over result files (later files win)."""
+    data, sweep, cycles = {}, {}, {}
+    for path in paths:
+        d = json.loads(path.read_text())
+        if "cycles" in d:
+            cycles |= {k: v | {"record": str(path), "commit": d.get("commit")} for k, v in d["cycles"].items()}
+            continue
+        sweep |= {k: v | {"record": str(path)} for k, v in d.get("_cap_sweep", {}).items()}
+        data |= {k: [e | {"record": str(path), "caps": d.get("_caps")} for e in v] for k, v in d.items()
+                 if not k.startswith("_")}
+    return data, sweep, cycles
+
+
+def _span(values, fmt: str = "{:.1f}") -> str:
+    values = sorted(values)
+    return "n/a" if not values else fmt.format(values[0]) if values[0] == values[-1] else \
+        f"{fmt.format(values[0])}-{fmt.format(values[-1])}"
+
+
+def provenance(data: dict) -> str:
+    """What the case records say about how they ran: files, commits, GA, trials, load, caps."""
+    entries = [e for sizes in data.values() for e in sizes]
+    gas = sorted({json.dumps(e["ga"], sort_keys=True) for e in entries})
+    loads = [x for e in entries for pair in e.get("load_all", []) for x in pair]
+    caps = sorted({json.dumps({k: v for k, v in (e.get("caps") or {}).items() if k != "from"}, sort_keys=True)
+                   for e in entries})
+    return (f"Records: {', '.join(sorted({'`' + e['record'] + '`' for e in entries}))} (commits "
+            f"{', '.join(sorted({e.get('commit', 'not recorded') for e in entries}))}); GA {'; '.join(gas)} (ours: chapters 7-8 give "
+            f"no GA size, sec. 7.4.4 only that its RKGA converges before 100 generations) with the solvers' stall "
+            f"stop; trials per cell {_span([e.get('trials', 0) for e in entries], '{:d}')} (seeds 1000 + trial); "
+            f"full-IK caps {'; '.join(caps)}; load average at the trials {_span(loads)} on 2 cores.")
+
+
+def full_ik_summary(data: dict) -> str:
+    """Range and median of the full-IK cycle time change per cluster-choosing solver."""
+    parts = []
+    for solver, one_key in (("rkga-scgtsp", None), ("cover-lkh-ls", "cover-lkh-ls")):
+        changes = []
+        for case, sizes in data.items():
+            for s in sizes:
+                one = s["solvers"].get(one_key or ("rkga-scgtsp" if case.startswith("turntable") else "rkga-sctsp"), {})
+                full = s.get("solvers_full_ik", {}).get(solver, {})
+                if "T_avg" in one and "T_avg" in full and not one.get("missing") and not full.get("missing"):
+                    changes.append(100 * (full["T_avg"] - one["T_avg"]) / one["T_avg"])
+        if changes:
+            parts.append(f"{solver} (against {'GA-SCTSP / SC-GTSP' if one_key is None else 'itself'} on one IK): "
+                         f"{len(changes)} cells, change {min(changes):+.1f} to {max(changes):+.1f} %, median "
+                         f"{statistics.median(changes):+.1f} %, longer in {sum(c > 0 for c in changes)}")
+    return "Full IK set against the thesis's clusters, same candidates and seeds: " + "; ".join(parts) + "."
+
+
+def interpolation_report(cycles: dict) -> str:
+    """Per re-interpolated cycle: what it is, its rows, and how exactly its jerk could be checked."""
+    lines = []
+    for label, rec in cycles.items():
+        exported = [r for r in rec["rows"] if r["knots"]]
+        allowance = max(r["worst"]["quintic"]["jerk_allowance"] for r in exported)
+        held = all(r["worst"][k]["held"] for r in exported for k in ("cubic", "quintic"))
+        lines += [f"**{label}** (`{rec['record']}`, commit {rec['commit']}): cycle {rec['cycle_s']:.3f} s, "
+                  f"{rec['switches']} jerk switches, shortest ruckig phase {1e6 * rec['shortest_phase_s']:.1f} us "
+                  f"({rec['phases_below_100us']} under 100 us); the exporter's points (with every jerk switch) "
+                  f"{'hold' if held else 'do NOT hold'} every limit in both splines up to float64's allowance, "
+                  f"whose largest share of a jerk limit is {allowance:.2e}"
+                  f"{' (above 1: that span cannot show its jerk limit held)' if allowance > 1 else ''}.", "",
+                  interpolation_table(rec["rows"]), ""]
+    return "\n".join(lines)
+
+
+def report(paths: list[Path]) -> str:
+    """BENCHMARKS.md's generated arm block: every figure from the records it names."""
+    data, sweep, cycles = load_records(paths)
+    out = []
+    if data:
+        out += [provenance(data), "", full_ik_summary(data), "",
+                "Cycle time with the full IK set (T in s, mean ± std over the trials, N in brackets; change = "
+                "(full IK - one IK) / one IK):", "", full_ik_table(data), "",
+                "Every solver on the thesis's clusters (one IK), per case (T_avg, T_std in s; N_vp):",
+                markdown(data), "", "Reductions per case and size, X shorter than Y by (T_Y - T_X) / T_Y (one IK):",
+                gains(data), ""]
+    if sweep:
+        out += [f"Full-IK cap sweeps ({', '.join(sorted({'`' + r['record'] + '`' for r in sweep.values()}))}; "
+                f"planning s = travel model + bound table + solve on a fresh model, motions planned from scratch; "
+                f"rule: {CAP_RULE}; several swept cases of a kind take the largest of their caps):",
+                cap_table(sweep), ""]
+    if cycles:
+        out += ["Exported trajectories re-interpolated at 1 kHz as joint_trajectory_controller does (cubic from "
+                "positions + velocities, quintic with accelerations); worst ratio to each limit:", "",
+                interpolation_report(cycles)]
+    return "\n".join(out).strip("\n") + "\n"
+
+
 def interpolation(out: Path | None, missions: list[str]) -> str:
     """The demo cycle (and each of ``missions``' planned cycles) re-interpolated at 1 kHz as
     joint_trajectory_controller does (cubic from positions + velocities, quintic with
@@ -425,9 +522,7 @@ def interpolation_rows(cycle, lower, upper, demo: bool) -> tuple[list, dict, str
 
     switches = np.unique(cycle.knots_s())
     phase = np.diff(switches)
-    rows, lines = [], ["| points | count | shortest span | cubic: velocity / acceleration / jerk | quintic: velocity / "
-                       "acceleration / jerk | held (both) | largest jerk allowance / limit (quintic) |",
-                       "|---|---|---|---|---|---|---|"]
+    rows = []
     variants = [(rate, knots, False) for rate in (20.0, 100.0, 1000.0) for knots in ((False, True) if demo else (True,))]
     variants += [(20.0, True, True), (100.0, True, True)]
     for rate, knots, ns in variants:
@@ -436,16 +531,26 @@ def interpolation_rows(cycle, lower, upper, demo: bool) -> tuple[list, dict, str
         w = worst_ratios(t, q, v, a, lower, upper, cycle.limits, stamp_s=stamp)
         rows.append({"rate_hz": rate, "knots": knots, "stamp_ns": ns, "points": len(t), "worst": w,
                      "min_span_s": float(np.diff(t).min())})
-        label = f"{rate:g} Hz{' + jerk switches' if knots else ''}{', ns stamps (ROS YAML)' if ns else ''}"
-        c, qn = w["cubic"], w["quintic"]
-        lines.append(f"| {label} | {len(t)} | {1e6 * np.diff(t).min():.1f} us | "
-                     f"{c['velocity']:.9f} / {c['acceleration']:.9f} / {c['jerk']:.6f} | "
-                     f"{qn['velocity']:.9f} / {qn['acceleration']:.9f} / {qn['jerk']:.6f} | "
-                     f"{'yes' if c['held'] and qn['held'] else 'no'} | {qn['jerk_allowance']:.2e} |")
     meta = {"cycle_s": cycle.duration_s, "controller_rate_hz": CONTROLLER_RATE_HZ, "switches": int(len(switches)),
             "shortest_phase_s": float(phase[phase > 1e-7].min()),
             "phases_below_100us": int(np.sum((phase > 1e-7) & (phase < 1e-4)))}
-    return rows, meta, "\n".join(lines)
+    return rows, meta, interpolation_table(rows)
+
+
+def interpolation_table(rows: list[dict]) -> str:
+    """The re-interpolation rows of one cycle (``interpolation_rows``, or a record's) as a table."""
+    lines = ["| points | count | shortest span | cubic: velocity / acceleration / jerk | quintic: velocity / "
+             "acceleration / jerk | held (both) | largest jerk allowance / limit (quintic) |",
+             "|---|---|---|---|---|---|---|"]
+    for row in rows:
+        label = (f"{row['rate_hz']:g} Hz{' + jerk switches' if row['knots'] else ''}"
+                 f"{', ns stamps (ROS YAML)' if row['stamp_ns'] else ''}")
+        c, qn = row["worst"]["cubic"], row["worst"]["quintic"]
+        lines.append(f"| {label} | {row['points']} | {1e6 * row['min_span_s']:.1f} us | "
+                     f"{c['velocity']:.9f} / {c['acceleration']:.9f} / {c['jerk']:.6f} | "
+                     f"{qn['velocity']:.9f} / {qn['acceleration']:.9f} / {qn['jerk']:.6f} | "
+                     f"{'yes' if c['held'] and qn['held'] else 'no'} | {qn['jerk_allowance']:.2e} |")
+    return "\n".join(lines)
 
 
 def micro(repeats: int = 5) -> str:
@@ -680,7 +785,10 @@ def main(argv=None) -> int:
     ap.add_argument("--sweep-size", type=int, default=200)
     ap.add_argument("--sweep-trials", type=int, default=2)
     ap.add_argument("--stop-at", default=None, help="HH:MM (local time): start no solver trial after it")
-    ap.add_argument("--format", type=Path, nargs="+", default=None, help="only print the tables of results files")
+    ap.add_argument("--format", type=Path, nargs="+", default=None,
+                    help="only print the tables of results files (case, cap sweep and --interpolation records)")
+    ap.add_argument("--into", type=Path, default=None,
+                    help=f"with --format: write them into this file's {ARM_BLOCK} block (BENCHMARKS.md)")
     ap.add_argument("--missions", nargs="*", default=[], help="--interpolation: also these missions' cycles")
     ap.add_argument("--micro", action="store_true", help="only time IK, collision, ruckig, bounds, motions")
     ap.add_argument("--interpolation", action="store_true",
@@ -693,17 +801,13 @@ def main(argv=None) -> int:
         print(micro())
         return 0
     if args.format:
-        data, sweep = {}, {}
-        for path in args.format:
-            d = json.loads(path.read_text())
-            sweep |= d.get("_cap_sweep", {})
-            data |= {k: v for k, v in d.items() if not k.startswith("_")}
-        if data:
-            print(markdown(data) + "\n\n" + gains(data))
-            if any("solvers_full_ik" in s for sizes in data.values() for s in sizes):
-                print("\n" + full_ik_table(data))
-        if sweep:
-            print(cap_table(sweep))
+        text = report(args.format)
+        if args.into:
+            from bench_viewplan import write_block
+
+            write_block(args.into, ARM_BLOCK, text)
+        else:
+            print(text)
         return 0
     if args.stop_at:
         hh, mm = map(int, args.stop_at.split(":"))

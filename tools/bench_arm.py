@@ -782,6 +782,8 @@ def main(argv=None) -> int:
     ap.add_argument("--prep-only", action="store_true", help="only prepare the cases' objects (fills --prep-cache)")
     ap.add_argument("--caps-from", nargs="*", type=Path, default=None,
                     help="records of earlier cap sweeps whose chosen caps the cases use")
+    ap.add_argument("--cap", nargs=2, action="append", default=[], metavar=("KIND", "CAP"),
+                    help="override a swept cap: fixed|angle N (recorded beside the sweep's choice)")
     ap.add_argument("--sweep-size", type=int, default=200)
     ap.add_argument("--sweep-trials", type=int, default=2)
     ap.add_argument("--stop-at", default=None, help="HH:MM (local time): start no solver trial after it")
@@ -831,6 +833,12 @@ def main(argv=None) -> int:
             return 0
     caps = chosen_caps(sweep)
     record.data["_caps"] = caps | {"from": [str(p) for p in args.caps_from or []] or "this record"}
+    for kind, cap in args.cap:
+        if kind not in caps:
+            raise SystemExit(f"--cap: kind must be fixed or angle, got {kind}")
+        record.data["_caps"].setdefault("overridden", {})[kind] = {"swept": caps[kind], "used": int(cap)}
+        caps[kind] = int(cap)
+    record.data["_caps"] |= {k: caps[k] for k in ("fixed", "angle")}
     print(f"full-IK caps: {caps['fixed']} per viewpoint (fixed table), {caps['angle']} per table angle", flush=True)
     cases = sorted(args.cases, key=ORDER.index)
     try:

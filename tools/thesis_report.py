@@ -50,7 +50,8 @@ SOURCES = {  # experiment -> raw record files (JSON lines or JSON), relative to 
     "connected_like": ["viewplan/table_5_2_like.jsonl"],
     "calib": ["calib/table_6_1_heldout.json"],
     "calib_payload": ["calib/table_6_1_payload_dominated.json"],
-    "arm": ["arm/tables_7_8_fullik.json"],
+    # thesis sizes, full IK, delta of the coverable surface (issues 19, 20); the caps from arm/cap_sweep.json
+    "arm": ["arm/tables_7_8_thesis_size.json"],
 }
 
 
@@ -813,6 +814,13 @@ def _ga(cell) -> str:
     return f"{ga['population']} x {ga['generations']}" if "population" in ga else "GA size not recorded"
 
 
+def _delta(cell) -> str:
+    """The coverage asked: of the coverable surface (the patches the cell's candidates together see)."""
+    if "coverable" not in cell:
+        return f"{100 * cell['ratio']:.1f} % of all patches"
+    return f"{100 * cell['delta_of_coverable']:.1f} % of the {100 * cell['coverable']:.1f} % coverable"
+
+
 def _arm_best(cell) -> tuple[float, str]:
     """vcpp's best: least mean cycle time of any solver, on the thesis's clusters or the full IK set."""
     options = [(s["T_avg"], f"{name}{' (full IK)' if key == 'solvers_full_ik' else ''}")
@@ -845,9 +853,9 @@ def arm_table(ref: str, what: str, case: str, stand_in: str) -> list[str]:
             row.append(f"{t_val:g} / {fmt(_arm_t(cell, key), 2)}")
         body.append(row)
     body.append(["vcpp best (solver)"] + [f"{fmt(b, 2)} ({how})" for b, how in map(_arm_best, cells)])
-    body.append(["what differs (this cell): trials (thesis 10); vcpp GA; nodes (full IK)"] + [
-        f"{c['trials']}; {_ga(c)}; {c.get('nodes', '–')} ({c.get('nodes_full_ik', '–')})" if c else "not run"
-        for c in cells])
+    body.append(["what differs (this cell): trials (thesis 10); vcpp GA; nodes (full IK); delta"] + [
+        f"{c['trials']}; {_ga(c)}; {c.get('nodes', '–')} ({c.get('nodes_full_ik', '–')}); {_delta(c)}" if c
+        else "not run" for c in cells])
     own = methods[-1][0]
     mine = [[pct_fewer(_arm_t(c, own), _arm_t(c, base)) for c in cells] for base, _ in methods[:2]]
     stated, against, cells_thesis = thesis_reductions(ref)
@@ -889,7 +897,9 @@ def arm_tables() -> list[str]:
     lines.append("What differs: stand-in parts of the thesis's bounding boxes (the thesis's parts are not "
                  "published), an IRB 4600-class arm from its datasheet speeds, our own travel model and "
                  "collision shapes; T = 1 s per viewpoint + exact travel home to home; the thesis's GA size "
-                 "is not given for chapters 7-8 (ours: the record's `ga`); fewer trials than the thesis's 10 "
+                 "is not given for chapters 7-8 (ours: the record's `ga`); delta = 99.5 % (Tables 7.1, 8.1) of "
+                 "the coverable surface, the patches the cell's candidates together see (the bunny stand-ins' "
+                 "undersides at the table top are seen by no admissible pose); fewer trials than the thesis's 10 "
                  "where the trials column says so. " + sources_line("arm"))
     return lines
 

@@ -762,8 +762,10 @@ def main(argv=None) -> int:
     ap.add_argument("--sizes", nargs="*", type=int, default=[200, 300, 400])
     ap.add_argument("--trials", type=int, default=10, help="trial passes over every case and size (trial-major)")
     ap.add_argument("--patches", type=int, default=600)
-    ap.add_argument("--population", type=int, default=2000)
-    ap.add_argument("--generations", type=int, default=240)
+    ap.add_argument("--population", type=int, default=300,
+                    help="GA population (ours: chapters 7-8 give no GA size; chapter 4's is 2,000)")
+    ap.add_argument("--generations", type=int, default=100,
+                    help="GA generations (sec. 7.4.4: the RKGA converges before 100; chapter 4's is 240)")
     ap.add_argument("--solvers", nargs="*", default=None)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--full-ik", nargs="*", default=FULL_IK, help="solvers run again on the full IK set")

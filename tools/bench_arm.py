@@ -305,8 +305,8 @@ def markdown(results: dict) -> str:
         for name in sizes[0]["solvers"]:
             cells = []
             for s in sizes:
-                r = s["solvers"][name]
-                cells += ["n/a"] * 3 if r.get("missing") else [f"{r['T_avg']:.2f}", f"{r['T_std']:.2f}", f"{r['N_avg']:.1f}"]
+                r = s.get("solvers", {}).get(name, {})
+                cells += ["n/a"] * 3 if r.get("missing") or "T_avg" not in r else [f"{r['T_avg']:.2f}", f"{r['T_std']:.2f}", f"{r['N_avg']:.1f}"]
             lines.append(f"| {name} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 

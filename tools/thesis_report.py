@@ -806,7 +806,7 @@ def _arm_cell(runs: dict, case: str, size: int):
 def _arm_t(cell, solver: str) -> float:
     solvers = (cell or {}).get("solvers", {})
     s = solvers.get(solver) or solvers.get(ALIASES.get(solver, ""))
-    return s["T_avg"] if s else float("nan")
+    return s["T_avg"] if s and "T_avg" in s else float("nan")  # none yet: a trial in progress
 
 
 def _ga(cell) -> str:
@@ -824,7 +824,8 @@ def _delta(cell) -> str:
 def _arm_best(cell) -> tuple[float, str]:
     """vcpp's best: least mean cycle time of any solver, on the thesis's clusters or the full IK set."""
     options = [(s["T_avg"], f"{name}{' (full IK)' if key == 'solvers_full_ik' else ''}")
-               for key in ("solvers", "solvers_full_ik") for name, s in (cell or {}).get(key, {}).items()]
+               for key in ("solvers", "solvers_full_ik") for name, s in (cell or {}).get(key, {}).items()
+               if "T_avg" in s]
     return min(options) if options else (float("nan"), "–")
 
 
@@ -854,7 +855,7 @@ def arm_table(ref: str, what: str, case: str, stand_in: str) -> list[str]:
         body.append(row)
     body.append(["vcpp best (solver)"] + [f"{fmt(b, 2)} ({how})" for b, how in map(_arm_best, cells)])
     body.append(["what differs (this cell): trials (thesis 10); vcpp GA; nodes (full IK); delta"] + [
-        f"{c['trials']}; {_ga(c)}; {c.get('nodes', '–')} ({c.get('nodes_full_ik', '–')}); {_delta(c)}" if c
+        f"{c.get('trials', 0)}; {_ga(c)}; {c.get('nodes', '–')} ({c.get('nodes_full_ik', '–')}); {_delta(c)}" if c
         else "not run" for c in cells])
     own = methods[-1][0]
     mine = [[pct_fewer(_arm_t(c, own), _arm_t(c, base)) for c in cells] for base, _ in methods[:2]]

@@ -125,6 +125,7 @@ def run_command(command, args, plugins) -> int:
 
 
 def cmd_plan(args, plugins) -> int:
+    """`vcpp plan`: plan the mission, write its outputs, run its checks."""
     from vcpp.model.mission import load_mission
     from vcpp.outputs import run_checks, write_outputs
     from vcpp.pipeline import context, run
@@ -152,6 +153,7 @@ def cmd_plan(args, plugins) -> int:
 
 
 def cmd_scene(args, plugins) -> int:
+    """`vcpp scene`: build and describe the mission's scene only."""
     from vcpp.model.mission import load_mission
     from vcpp.pipeline import build_scene, build_stages, context
     from vcpp.scenefiles import write_scene_dir
@@ -169,6 +171,7 @@ def cmd_scene(args, plugins) -> int:
 
 
 def cmd_check(args, plugins) -> int:
+    """`vcpp check`: run one checker on a plan folder or a file made from it."""
     import tomllib
 
     import numpy as np
@@ -214,6 +217,7 @@ def cmd_check(args, plugins) -> int:
 
 
 def cmd_plugins(args, plugins) -> int:
+    """`vcpp plugins`: the installed plugins and their stages."""
     from vcpp.plugins import check_plugins
 
     failures = check_plugins(plugins) if args.check else 0
@@ -239,6 +243,7 @@ def plugin_table(plugins) -> str:
 
 
 def cmd_stages(args, plugins) -> int:
+    """`vcpp stages`: stages and their options, or a mission table's keys."""
     from vcpp.stagedoc import describe
 
     print(describe(plugins, args.kind, args.name))

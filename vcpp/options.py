@@ -62,6 +62,7 @@ class Options:
         check_declared(self)
 
     def to_dict(self) -> dict[str, Any]:
+        """Every field's value, JSON-ready (as plan.json's ``stages`` records them)."""
         return {f.name: _plain(getattr(self, f.name)) for f in dataclasses.fields(self)}
 
 

@@ -89,6 +89,8 @@ def uses_for(stage: Any, registries=None) -> dict:
 
 @dataclass(frozen=True, kw_only=True, eq=False)
 class SmallProblem:
+    """A small shared instance every kind's checker runs on (see ``small_problem``)."""
+
     scene: Scene
     patches: Patches
     camera: Camera
@@ -98,6 +100,7 @@ class SmallProblem:
     platform: Any
 
     def sampling(self) -> SamplingProblem:
+        """This instance as a sampler's problem (admissible as the platform says)."""
         return SamplingProblem(scene=self.scene, patches=self.patches, camera=self.camera,
                                requirement=self.requirement,
                                admissible=lambda p: self.platform.admissible(self.scene, p))
@@ -160,6 +163,8 @@ def small_problem(registries, seed: int = 0) -> SmallProblem:
 # -- per kind --------------------------------------------------------------------------------------
 
 def check_target(cls: type, ctx: StageContext | None = None) -> Scene:
+    """T0-T5: the class fits Target; build() gives a Scene of finite, named target parts with faces,
+    none below the ground."""
     check_shape(cls, "targets", "T0")
     scene = instantiate(cls).build(ctx or context())
     if not isinstance(scene, Scene):
@@ -177,6 +182,8 @@ def check_target(cls: type, ctx: StageContext | None = None) -> Scene:
 
 
 def check_patcher(cls: type, scene: Scene, ctx: StageContext | None = None) -> Patches:
+    """P0-P6: the class fits Patcher; patch() gives non-empty patches of positive area with unit
+    normals agreeing with the winding, on the target, indexing its parts."""
     check_shape(cls, "patchers", "P0")
     patches = instantiate(cls).patch(PatchProblem(scene=scene), ctx or context())
     if not isinstance(patches, Patches) or len(patches) == 0:
@@ -202,6 +209,7 @@ def check_patcher(cls: type, scene: Scene, ctx: StageContext | None = None) -> P
 
 
 def check_viewpoints(cls: type, vps: Viewpoints, rule: str) -> None:
+    """RULE.1-3 (the caller's rule): Viewpoints with finite poses and proper orthonormal rotations."""
     if not isinstance(vps, Viewpoints):
         _fail(rule + ".1", cls, f"expected Viewpoints, got {type(vps).__name__}")
     if not (np.all(np.isfinite(vps.positions_m)) and np.all(np.isfinite(vps.rotations))):
@@ -212,6 +220,8 @@ def check_viewpoints(cls: type, vps: Viewpoints, rule: str) -> None:
 
 
 def check_sampler(cls: type, small: SmallProblem) -> Viewpoints:
+    """S0-S4: the class fits Sampler; a plain box gets admissible candidates, the same ones for the
+    same seed."""
     check_shape(cls, "samplers", "S0")
     problem = small.sampling()
     first = instantiate(cls).sample(problem, context(3))
@@ -227,6 +237,8 @@ def check_sampler(cls: type, small: SmallProblem) -> Viewpoints:
 
 
 def check_visibility(cls: type, small: SmallProblem) -> sp.csr_matrix:
+    """V0-V5: the class fits VisibilityModel; compute() gives a bool CSR Visibility (candidates x
+    patches) that never sees behind the camera or a back face, and sees some patches."""
     check_shape(cls, "visibility_models", "V0")
     vps = small.candidates
     problem = VisibilityProblem(scene=small.scene, patches=small.patches, camera=small.camera, viewpoints=vps)
@@ -252,6 +264,8 @@ def check_visibility(cls: type, small: SmallProblem) -> sp.csr_matrix:
 
 
 def check_solver(cls: type, small: SmallProblem, travel=None, registries=None) -> Selection:
+    """C0-C7: the class fits Solver; solve() gives a Selection of distinct candidate indices that
+    meets the requirement when it says so, the same for the same seed."""
     check_shape(cls, "solvers", "C0")
     solver = instantiate(cls)
     uses = uses_for(solver, registries)
@@ -286,6 +300,9 @@ def _check_sequence(cls: type, sel: Selection, travel) -> None:
 
 
 def check_platform(cls: type, small: SmallProblem) -> Any:
+    """R0-R9: the class fits Platform; filter, travel model and route are consistent (bounds below
+    times, one visit per chosen viewpoint, len(order)+1 legs, durations >= 0), and a joint cycle
+    (R8) or flight (R9) it returns is well formed."""
     check_shape(cls, "platforms", "R0")
     platform = instantiate(cls)
     ctx = context()
@@ -374,6 +391,8 @@ def _check_realise(cls: type, platform, small: SmallProblem, kept: Viewpoints, c
 
 
 def check_exporter(cls: type, plan, out_dir: Path) -> list[Path]:
+    """E0-E3: the class fits Exporter; export() reports the non-empty files it wrote, all inside the
+    output folder."""
     check_shape(cls, "exporters", "E0")
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -390,6 +409,7 @@ def check_exporter(cls: type, plan, out_dir: Path) -> list[Path]:
 
 
 def check_checker(cls: type, subject: Path, plan_dir: Path | None, out_dir: Path) -> CheckReport:
+    """K0-K3: the class fits Checker; check() gives a CheckReport naming it, listing files that exist."""
     check_shape(cls, "checkers", "K0")
     report = run_check(instantiate(cls), Path(subject), plan_dir, Path(out_dir), context())
     if not isinstance(report, CheckReport):

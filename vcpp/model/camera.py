@@ -52,10 +52,12 @@ class Camera:
 
     @property
     def hfov_rad(self) -> float:
+        """Horizontal field of view."""
         return 2.0 * math.atan(self.width_px / (2.0 * self.fx_px))
 
     @property
     def vfov_rad(self) -> float:
+        """Vertical field of view."""
         return 2.0 * math.atan(self.height_px / (2.0 * self.fy_px))
 
     @classmethod
@@ -87,6 +89,7 @@ class Camera:
         return camera_from_table(table)
 
     def to_dict(self) -> dict[str, Any]:
+        """As plan.json's ``camera`` section (incidence in degrees)."""
         return {
             "width_px": self.width_px, "height_px": self.height_px,
             "fx_px": self.fx_px, "fy_px": self.fy_px, "cx_px": self.cx_px, "cy_px": self.cy_px,

@@ -50,6 +50,7 @@ class Mission:
 
     @property
     def directory(self) -> Path:
+        """The mission file's folder, where its relative paths start."""
         return self.path.parent
 
 
@@ -66,6 +67,7 @@ def load_mission(path: str | Path) -> Mission:
 
 
 def parse_mission(raw: Mapping[str, Any], path: Path) -> Mission:
+    """The mission of a parsed TOML document; every table's keys and values checked here."""
     unknown = sorted(set(raw) - TOP_KEYS)
     if unknown:
         raise MissionError(unknown[0], f"unknown top-level key (allowed: {', '.join(sorted(TOP_KEYS))})")

@@ -33,6 +33,7 @@ class PatchSurface:
 
     @property
     def areas_m2(self) -> np.ndarray:
+        """(f,) area of each surface triangle."""
         return _areas(self.triangles_m)
 
 

@@ -34,18 +34,22 @@ class Coverage:
 
     @property
     def n_patches(self) -> int:
+        """How many patches are counted."""
         return len(self.per_patch_count)
 
     @property
     def covered(self) -> np.ndarray:
+        """(p,) bool: the patch is seen at least ``multiplicity`` times."""
         return self.per_patch_count >= self.requirement.multiplicity
 
     @property
     def covered_ratio(self) -> float:
+        """Share of the patches covered (1.0 when there are none)."""
         return float(self.covered.mean()) if self.n_patches else 1.0
 
     @property
     def met(self) -> bool:
+        """Whether enough patches are covered for the requirement's ratio."""
         return int(self.covered.sum()) >= self.requirement.patches_needed(self.n_patches)
 
     @staticmethod

@@ -29,4 +29,5 @@ class Requirement:
         return min(n_patches, math.ceil(self.ratio * n_patches - 1e-9))
 
     def to_dict(self) -> dict:
+        """As plan.json's ``requirement`` section."""
         return {"multiplicity": self.multiplicity, "ratio": self.ratio}

@@ -31,6 +31,7 @@ class GeoOrigin:
         check_table(self, "origin")
 
     def to_dict(self) -> dict[str, Any]:
+        """As plan.json's ``frame`` fields."""
         return {"origin_lat_deg": self.lat_deg, "origin_lon_deg": self.lon_deg,
                 "origin_alt_m": self.alt_m, "alt_ref": self.alt_ref}
 

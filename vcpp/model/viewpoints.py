@@ -35,15 +35,18 @@ class Viewpoints:
         return self.rotations[:, :, 2]
 
     def subset(self, index: np.ndarray) -> "Viewpoints":
+        """The viewpoints at ``index`` (int indices or a bool mask), in that order."""
         index = np.asarray(index)
         return Viewpoints(positions_m=self.positions_m[index], rotations=self.rotations[index])
 
     @staticmethod
     def empty() -> "Viewpoints":
+        """No viewpoints."""
         return Viewpoints(positions_m=np.zeros((0, 3)), rotations=np.zeros((0, 3, 3)))
 
     @staticmethod
     def concat(parts: "list[Viewpoints]") -> "Viewpoints":
+        """The viewpoints of ``parts`` one after another."""
         if not parts:
             return Viewpoints.empty()
         return Viewpoints(

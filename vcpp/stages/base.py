@@ -61,6 +61,7 @@ class StageContext:
                              f"the stages it calls in its 'uses' (vcpp.stages.Uses)") from None
 
     def has_stage(self, kind: str, name: str) -> bool:
+        """Whether the stage ``name`` of ``kind`` was resolved for this run (an optional use)."""
         return (kind, name) in self.stages
 
     def resolve(self, path: str | Path) -> Path:

@@ -38,6 +38,8 @@ class CheckReport:
 
 
 class Checker(Protocol):
+    """Judges a written plan folder or a file made from it (``[[checks]]``, ``vcpp check``)."""
+
     name: ClassVar[str]
     Options: ClassVar[type[Options]]
 

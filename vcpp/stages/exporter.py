@@ -22,6 +22,9 @@ class ExportProblem:
 
 
 class Exporter(Protocol):
+    """Writes a plan as files (``[[outputs]]``) into a staging folder that is kept only when
+    every exporter succeeds."""
+
     name: ClassVar[str]
     Options: ClassVar[type[Options]]
 

@@ -21,6 +21,8 @@ class PatchProblem:
 
 
 class Patcher(Protocol):
+    """Divides the targets' surface into patches, the units whose coverage is counted."""
+
     name: ClassVar[str]
     Options: ClassVar[type[Options]]
 

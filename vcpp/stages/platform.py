@@ -27,6 +27,7 @@ class Leg:
 
     @property
     def length_m(self) -> float:
+        """Length of the polyline through ``points_m``."""
         return float(np.sum(np.linalg.norm(np.diff(self.points_m, axis=0), axis=1)))
 
 
@@ -50,14 +51,21 @@ class Route:
 
     @property
     def total_s(self) -> float:
+        """Travel plus inspection time."""
         return self.travel_s + self.inspection_s
 
     @property
     def path_length_m(self) -> float:
+        """Length of every leg together."""
         return float(sum(leg.length_m for leg in self.legs))
 
 
 class Platform(Protocol):
+    """The robot that carries the camera. It answers several questions at several steps of the
+    pipeline, so it keeps several methods: where a camera may be (``admissible``, ``filter``,
+    optionally ``realise`` to poses it can reach), what moving between viewpoints costs
+    (``travel_model``), and the visit itself (``route``); optionally ``prepare`` once per scene."""
+
     name: ClassVar[str]
     Options: ClassVar[type[Options]]
 

@@ -58,6 +58,7 @@ def members(protocol: type) -> tuple[list[str], dict[str, Callable]]:
 
 
 def is_optional(method: Callable) -> bool:
+    """Whether a Protocol method was marked ``@optional``."""
     return bool(getattr(method, _OPTIONAL, False))
 
 

@@ -47,6 +47,7 @@ class Selection:
 
     @property
     def gap(self) -> float | None:
+        """Relative gap (objective - lower bound) / objective, None without a bound."""
         if self.objective is None or self.lower_bound is None or self.objective == 0:
             return None
         return max(0.0, (self.objective - self.lower_bound) / self.objective)
@@ -59,4 +60,6 @@ class Solver(Protocol):
     Options: ClassVar[type[Options]]
     sequencing: ClassVar[bool]
 
-    def solve(self, problem: CoverProblem, ctx: StageContext) -> Selection: ...
+    def solve(self, problem: CoverProblem, ctx: StageContext) -> Selection:
+        """The chosen candidates meeting ``problem.requirement`` (ordered if ``sequencing``)."""
+        ...

@@ -26,9 +26,13 @@ class TravelModel(Protocol):
     node_candidate: np.ndarray
     inspection_s: float
 
-    def lower_bound_s(self, a: np.ndarray, b: np.ndarray) -> np.ndarray: ...
+    def lower_bound_s(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """A cheap bound on the move a[i] -> b[i], never above ``travel_s``."""
+        ...
 
-    def travel_s(self, a: np.ndarray, b: np.ndarray) -> np.ndarray: ...
+    def travel_s(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """The planned move a[i] -> b[i] (may plan real motions; cached)."""
+        ...
 
 
 def tour_time_s(model: TravelModel, nodes: np.ndarray, exact: bool = True) -> float:

@@ -35,6 +35,8 @@ class Visibility:
 
 
 class VisibilityModel(Protocol):
+    """Decides which candidate viewpoint sees which patch (the coverage matrix solvers cover)."""
+
     name: ClassVar[str]
     Options: ClassVar[type[Options]]
 

@@ -144,7 +144,7 @@ def test_stages_show_meaning_unit_and_allowed_values(capsys):
     out = " ".join(capsys.readouterr().out.split())
     assert ("time_limit_s float [s], default 60.0, > 0: wall time for the lp-round heuristic and "
             "the HiGHS MIP together") in out
-    assert "heuristic_share float, default 0.4, in (0, 1): share of time_limit_s" in out
+    assert "heuristic_share float, default 0.5, in (0, 1): share of time_limit_s" in out
     assert main(["stages", "platform", "multirotor"]) == 0
     out = " ".join(capsys.readouterr().out.split())
     assert "battery_reserve float, default 0.2, in [0, 1): share of battery_s" in out

@@ -455,6 +455,14 @@ def interpolation_report(cycles: dict) -> str:
                   f"whose largest share of a jerk limit is {allowance:.2e}"
                   f"{' (above 1: that span cannot show its jerk limit held)' if allowance > 1 else ''}.", "",
                   interpolation_table(rec["rows"]), ""]
+        plain = [r for r in rec["rows"] if not r["knots"]]
+        if plain:
+            over = ", ".join(f"{r['rate_hz']:g} Hz {100 * (r['worst']['cubic']['acceleration'] - 1):+.2f} % / "
+                             f"{100 * (r['worst']['quintic']['acceleration'] - 1):+.2f} %" for r in plain)
+            worst = max(r["worst"][k]["acceleration"] for r in exported for k in ("cubic", "quintic"))
+            lines += [f"On a plain time grid (no point at the jerk switches) the splines' acceleration against its "
+                      f"limit, cubic / quintic: {over}; with the exporter's points the worst is "
+                      f"{worst - 1:+.1e} of the limit.", ""]
     return "\n".join(lines)
 
 

@@ -389,18 +389,21 @@ ARM_BLOCK = "bench-arm"
 """BENCHMARKS.md block that ``--format RECORDS... --into BENCHMARKS.md`` rewrites."""
 
 
-def load_records(paths: list[Path]) -> tuple[dict, dict, dict]:
-    """(cases, cap sweeps, interpolation cycles) united over result files (later files win)."""
-    data, sweep, cycles = {}, {}, {}
+def load_records(paths: list[Path]) -> tuple[dict, dict, dict, dict]:
+    """(cases, cap sweeps, interpolation cycles, coverable counts) united over result files (later files win)."""
+    data, sweep, cycles, cover = {}, {}, {}, {}
     for path in paths:
         d = json.loads(path.read_text())
+        if "objects" in d:
+            cover |= {"commit": d["commit"], "objects": cover.get("objects", {}) | d["objects"]}
+            continue
         if "cycles" in d:
             cycles |= {k: v | {"record": str(path), "commit": d.get("commit")} for k, v in d["cycles"].items()}
             continue
         sweep |= {k: v | {"record": str(path)} for k, v in d.get("_cap_sweep", {}).items()}
         data |= {k: [e | {"record": str(path), "caps": d.get("_caps")} for e in v] for k, v in d.items()
                  if not k.startswith("_")}
-    return data, sweep, cycles
+    return data, sweep, cycles, cover
 
 
 def _span(values, fmt: str = "{:.1f}") -> str:
@@ -468,8 +471,8 @@ def interpolation_report(cycles: dict) -> str:
 
 def report(paths: list[Path]) -> str:
     """BENCHMARKS.md's generated arm block: every figure from the records it names."""
-    data, sweep, cycles = load_records(paths)
-    out = []
+    data, sweep, cycles, cover = load_records(paths)
+    out = [unseen_table(cover), ""] if cover else []
     if data:
         out += [provenance(data), "", full_ik_summary(data), "",
                 "Cycle time with the full IK set (T in s, mean ± std over the trials, N in brackets; change = "
@@ -558,6 +561,40 @@ def interpolation_table(rows: list[dict]) -> str:
                      f"{c['velocity']:.9f} / {c['acceleration']:.9f} / {c['jerk']:.6f} | "
                      f"{qn['velocity']:.9f} / {qn['acceleration']:.9f} / {qn['jerk']:.6f} | "
                      f"{'yes' if c['held'] and qn['held'] else 'no'} | {qn['jerk_allowance']:.2e} |")
+    return "\n".join(lines)
+
+
+def unseen_patches(plugins, args) -> dict:
+    """Per object: how many patches none of its valid candidates sees, and where they are (facing
+    down within 10 mm of the table top, vertical walls, other): what delta's coverable surface leaves out."""
+    out, preps = {"commit": COMMIT, "objects": {}}, {}
+    for name in sorted(args.cases, key=ORDER.index):
+        obj = CASES[name]["object"]
+        if obj in out["objects"]:
+            continue
+        prep = get_prep(plugins, preps, name, args)
+        vis = visibility_matrix(stage(plugins, "visibility_models", "pinhole", {}), prep["scene"], prep["patches"],
+                                CAMERA, prep["pool"], prep["ctx"])
+        unseen = np.asarray(vis.sum(axis=0)).ravel() == 0
+        centres, normals = prep["patches"].centers_m, prep["patches"].normals
+        down = (centres[:, 2] - CASES[name]["table"][2] < 0.01) & (normals[:, 2] < -0.5)
+        wall = np.abs(normals[:, 2]) < 0.1
+        out["objects"][obj] = {"candidates": int(len(prep["pool"])), "patches": int(len(unseen)),
+                               "unseen": int(unseen.sum()), "down_at_table": int(down.sum()),
+                               "unseen_down_at_table": int((unseen & down).sum()),
+                               "unseen_vertical": int((unseen & wall & ~down).sum()),
+                               "unseen_other": int((unseen & ~wall & ~down).sum())}
+        print(obj, out["objects"][obj], flush=True)
+    return out
+
+
+def unseen_table(record: dict) -> str:
+    lines = [f"Patches no valid candidate sees (`--coverable`, commit {record['commit']}): delta's coverable surface "
+             "leaves these out.", "", "| object | valid candidates | patches | seen by none | of these: facing down "
+             "within 10 mm of the table (of all such) | vertical | other |", "|---|---|---|---|---|---|---|"]
+    for obj, r in record["objects"].items():
+        lines.append(f"| {obj} | {r['candidates']} | {r['patches']} | {r['unseen']} ({100 * r['unseen'] / r['patches']:.1f} %) "
+                     f"| {r['unseen_down_at_table']} ({r['down_at_table']}) | {r['unseen_vertical']} | {r['unseen_other']} |")
     return "\n".join(lines)
 
 
@@ -803,6 +840,8 @@ def main(argv=None) -> int:
                     help=f"with --format: write them into this file's {ARM_BLOCK} block (BENCHMARKS.md)")
     ap.add_argument("--missions", nargs="*", default=[], help="--interpolation: also these missions' cycles")
     ap.add_argument("--micro", action="store_true", help="only time IK, collision, ruckig, bounds, motions")
+    ap.add_argument("--coverable", action="store_true",
+                    help="only count, per object, the patches no valid candidate sees (writes --out)")
     ap.add_argument("--interpolation", action="store_true",
                     help="only re-interpolate the demo cycle at 1 kHz (cubic, quintic) against its limits")
     args = ap.parse_args(argv)
@@ -820,6 +859,12 @@ def main(argv=None) -> int:
             write_block(args.into, ARM_BLOCK, text)
         else:
             print(text)
+        return 0
+    if args.coverable:
+        record = unseen_patches(load_plugins(), args)
+        if args.out:
+            args.out.write_text(json.dumps(record, indent=1))
+        print(unseen_table(record))
         return 0
     if args.stop_at:
         hh, mm = map(int, args.stop_at.split(":"))

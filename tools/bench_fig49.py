@@ -89,6 +89,20 @@ def grid(patches: int):
 RKGA_SIZE = (200, 40, 15)  # population, generations, stall (0: none); the thesis's: 2,000 x 240, no stall
 
 
+def library_versions() -> dict:
+    """Versions of the libraries the instances depend on: the venv recreated after a restart gave
+    slightly different candidates at the same commit and seed (Fig. 4.9 record, 2026-12-23)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    out = {}
+    for name in ("numpy", "scipy", "numba", "embreex", "trimesh", "shapely", "highspy"):
+        try:
+            out[name] = version(name)
+        except PackageNotFoundError:
+            out[name] = None
+    return out
+
+
 def size_label(size) -> str:
     """The solver label of an RKGA of another size run beside ``rkga`` (``--also-rkga``)."""
     pop, gens, stall = size
@@ -108,6 +122,7 @@ def run(seeds: int, patches: int, ilp_s: float, log, done: frozenset, rkga_size=
     cells, instances = [c for c in grid(patches) if not only or any(o in c[0] for o in only)], {}
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
                             cwd=Path(__file__).resolve().parent).stdout.strip() or None
+    env = library_versions()
     for seed in range(seeds):
         for cell, scene, pts, cam, specs in cells:
             for sname, spec in specs.items():
@@ -122,7 +137,8 @@ def run(seeds: int, patches: int, ilp_s: float, log, done: frozenset, rkga_size=
                 r = bv.run_cell(scene, pts, cam, req, instances[key], solvers, plat, seed)
                 r.update(cell=cell, sampler=sname, seed=seed, patches=len(pts), ilp_limit_s=ilp_s, rkga_size=list(rkga_size),
                          also_rkga=list(also_rkga) if also_rkga else None,
-                         patcher=pts.info.get("method"), patch_fidelity=pts.info.get("fidelity"), commit=commit)
+                         patcher=pts.info.get("method"), patch_fidelity=pts.info.get("fidelity"), commit=commit,
+                         libraries=env)
                 log.write(json.dumps(r) + "\n")
                 log.flush()
                 print(f"{cell} {sname} seed {seed}: " + " ".join(

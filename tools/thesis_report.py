@@ -44,6 +44,8 @@ SOURCES = {  # experiment -> raw record files (JSON lines or JSON), relative to 
     "fig49_old": ["viewplan/fig_4_9_like.jsonl"],
     # a few Fig. 4.9 cells re-run with the thesis's GA size (2,000 x 240, no stall), seed 0
     "fig49_ga": ["viewplan/fig_4_9_ga_size.jsonl"],
+    # one Fig. 4.9 cell re-run at both seeds after the restart: does the record repeat?
+    "fig49_env": ["viewplan/fig_4_9_env_check.jsonl"],
     # the same seeds re-run on each side of 309e06c by later code (the check that only the patches moved)
     "viewplan_pre13": ["viewplan/optimum.jsonl"],
     "viewplan_post13": ["viewplan/optimum_surface.jsonl"],
@@ -358,6 +360,7 @@ def fig_4_9_and_4_10() -> list[str]:
               "podium-and-shaft stand-in; viewing angles 70/80/90 deg and delta 99 % are our choice (the "
               "text names none); 1,000 and 2,000 candidates; RKGA 200 x 40 with stall 15 for the thesis's "
               "2,000 x 240 (sec. 4.2.2). " + sources_line("fig49")]
+    lines += ["", env_note()]
     lines += ["", "The GA size: a few of the runs above repeated with the thesis's GA size (sec. 4.2.2), "
               "the same cells, candidates and seed:", ""] + ga_size_check()
     return lines
@@ -412,6 +415,28 @@ def fig_4_9_reading(rows: list[dict]) -> str:
             + fig_4_10)
 
 
+def env_note() -> str:
+    """Whether the Fig. 4.9 record repeats in today's venv: the record's runs by commit (2aefde6 ran
+    before the machine's 18:32 restart, whose venvs were recreated; 361dd24 after), and one cell re-run."""
+    rows = records("fig49")
+    by_commit = {c: sum(1 for r in rows if r.get("commit") == c) for c in dict.fromkeys(r.get("commit") for r in rows)}
+    base = {run_key(r): r for r in rows}
+    parts = []
+    for r in records("fig49_env"):
+        old = base.get(run_key(r))
+        if old:
+            same = (old["candidates"], old["solvers"]["greedy"]["n"]) == (r["candidates"], r["solvers"]["greedy"]["n"])
+            parts.append(f"seed {r['seed']} (recorded at {old.get('commit')}): {old['candidates']} -> {r['candidates']} "
+                         f"candidates, greedy {old['solvers']['greedy']['n']} -> {r['solvers']['greedy']['n']}"
+                         + (" (repeats)" if same else " (differs)"))
+    cell = records("fig49_env")[0]["cell"].replace("|", " / ") + " " + records("fig49_env")[0]["sampler"]
+    return (f"Runs by commit: {', '.join(f'{c} {n}' for c, n in by_commit.items())}; the machine restarted "
+            "between them (18:32) and its venvs were recreated, same paths. Re-run in today's venv, "
+            f"{cell}: " + "; ".join(parts) + ": the record's pre-restart runs are not exactly repeatable "
+            "in today's venv (bench_fig49 now records its library versions per run), the likely reason why "
+            "most GA-size runs below have other candidates than the record's. " + sources_line("fig49_env"))
+
+
 def ga_size_check() -> list[str]:
     """The thesis's GA size (sec. 4.2.2: 2,000 x 240, no stall) against the 200 x 40 (stall 15) of Fig.
     4.9's runs, both solved in the same run on the same candidates (bench_fig49 --also-rkga), and
@@ -449,7 +474,26 @@ def ga_size_check() -> list[str]:
         f"{fmt(float(np.median([r['solvers']['rkga']['time_s'] for r in runs])))} s per solve against "
         f"{fmt(float(np.median([r['solvers'][small_label]['time_s'] for r in runs])))} s ({loads(runs)}). "
         f"{same} of the {len(runs)} runs have the Fig. 4.9 record's candidate count and greedy cover (that "
-        "record was made by older code). " + sources_line("fig49_ga")]
+        "record was made by older code and, before the restart, in another venv). " + _ga_medial(runs, small_label)
+        + sources_line("fig49_ga")]
+
+
+def _ga_medial(runs: list[dict], small_label: str) -> str:
+    """Fig. 4.9's comparison (medial's % fewer viewpoints) on the GA-size cells, at each GA size."""
+    cells = [c for c in dict.fromkeys(r["cell"] for r in runs)
+             if {"medial", "sampling", "offset"} <= {r["sampler"] for r in runs if r["cell"] == c}]
+    if not cells:
+        return ""
+    n = {(r["cell"], r["sampler"], k): r["solvers"][k]["n"] for r in runs for k in ("rkga", small_label)}
+    out, signs = [], []
+    for k, name in ((small_label, "200 x 40"), ("rkga", "2,000 x 240")):
+        off = mean([pct_fewer(n[c, "medial", k], n[c, "offset", k]) for c in cells])
+        smp = mean([pct_fewer(n[c, "medial", k], n[c, "sampling", k]) for c in cells])
+        out.append(f"{name}: {_more_or_fewer(off)} than offset, {_more_or_fewer(smp)} than the ch. 3 sampler")
+        signs.append((off > 0, smp > 0))
+    return (f"Medial on these {len(cells)} cells (mean over cells), " + "; ".join(out) + " (the GA size "
+            + ("does not change" if signs[0] == signs[1] else "changes") + " the direction of Fig. 4.9's two "
+            "comparisons on them). ")
 
 
 def chapter4_runtime() -> list[str]:

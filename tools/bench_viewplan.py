@@ -294,14 +294,17 @@ def read_records(path: Path) -> list[dict]:
 
 
 def merge_records(files: list[list[dict]]) -> list[dict]:
-    """One run per (table, cell, sampler, seed): the first file's fields, every file's solvers
-    (a later file's solver of the same name replaces an earlier one); in the first file's order."""
+    """One run per (table, cell, sampler, seed): the first file's fields (``ilp_limit_s`` from the
+    file that ran ``ilp``), every file's solvers (a later file's solver of the same name replaces
+    an earlier one); in the first file's order."""
     merged: dict = {}
     for records in files:
         for r in records:
             key = (r["table"], r["cell"], r["sampler"], r["seed"])
             if key in merged:
                 merged[key]["solvers"].update(r["solvers"])
+                if "ilp" in r["solvers"]:  # the ILP limit of the pass that ran the ILP
+                    merged[key]["ilp_limit_s"] = r.get("ilp_limit_s")
                 merged[key].setdefault("loads", []).append([r.get("load_start"), r.get("load_end")])
             else:
                 merged[key] = {**r, "solvers": dict(r["solvers"])}
@@ -540,6 +543,7 @@ def optimum_footer(results, target_pct: float = 3.0) -> list[str]:
         if runs:
             out.append(f"`{s}`: median {np.median([v['time_s'] for v in runs]):.1f} s wall, "
                        f"{np.median([v['cpu_s'] for v in runs]):.1f} s CPU per run ({len(runs)} runs).")
+    out += _ilp_against_heuristics(rows)
     ok, bad, none = 0, [], []
     for table in sorted({r["table"] for r in rows}):
         for cell in dict.fromkeys(r["cell"] for r in rows if r["table"] == table):
@@ -555,6 +559,22 @@ def optimum_footer(results, target_pct: float = 3.0) -> list[str]:
                     bad.append(f"{table} {cell} {sampler} ({np.mean(ex):.1f} %)")
     out.append(f"Best cover's mean excess <= {target_pct:g} %: {ok} of {ok + len(bad) + len(none)} cell x sampler rows; "
                f"above: {'; '.join(bad) or 'none'}" + (f"; no bound in any run: {'; '.join(none)}" if none else "") + ".")
+    return out
+
+
+def _ilp_against_heuristics(rows) -> list[str]:
+    """Per ILP time limit: in how many runs `ilp`'s cover was smaller / the same / larger than
+    `lp-round`'s, and larger than greedy's."""
+    out = []
+    both = [r for r in rows if "ilp" in r["solvers"] and "lp-round" in r["solvers"]]
+    limit_of = {id(r): r["solvers"]["ilp"].get("limit_s") or r.get("ilp_limit_s") for r in both}
+    for limit in sorted(set(limit_of.values())):
+        runs = [r for r in both if limit_of[id(r)] == limit]
+        d = [r["solvers"]["ilp"]["n"] - r["solvers"]["lp-round"]["n"] for r in runs]
+        above_greedy = sum(r["solvers"]["ilp"]["n"] > r["solvers"]["greedy"]["n"] for r in runs if "greedy" in r["solvers"])
+        out.append(f"`ilp` at {limit:g} s against `lp-round` at {LP_ROUND_S:g} s ({len(d)} runs): smaller in "
+                   f"{sum(x < 0 for x in d)}, the same in {sum(x == 0 for x in d)}, larger in {sum(x > 0 for x in d)}; "
+                   f"larger than greedy's in {above_greedy}.")
     return out
 
 

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-RECORDS = ROOT / "tools" / "results" / "viewplan" / "optimum_surface.jsonl"
+RECORDS = ROOT / "tools" / "results" / "viewplan" / "tables_surface.jsonl"
 sys.path.insert(0, str(ROOT / "tools"))
 
 

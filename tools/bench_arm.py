@@ -412,6 +412,15 @@ def _span(values, fmt: str = "{:.1f}") -> str:
         f"{fmt.format(values[0])}-{fmt.format(values[-1])}"
 
 
+def _default_exact_rounds(entries: list[dict]) -> str:
+    """Where the records' GA settings leave exact_rounds out: the solvers' default it ran with."""
+    if any("exact_rounds" in e["ga"] for e in entries):
+        return ""
+    from vcpp_sequencing.settings import CostOptions
+
+    return f" and their default exact_rounds ({CostOptions().exact_rounds})"
+
+
 def provenance(data: dict) -> str:
     """What the case records say about how they ran: files, commits, GA, trials, load, caps."""
     entries = [e for sizes in data.values() for e in sizes]
@@ -422,7 +431,7 @@ def provenance(data: dict) -> str:
     return (f"Records: {', '.join(sorted({'`' + e['record'] + '`' for e in entries}))} (commits "
             f"{', '.join(sorted({e.get('commit', 'not recorded') for e in entries}))}); GA {'; '.join(gas)} (ours: chapters 7-8 give "
             f"no GA size, sec. 7.4.4 only that its RKGA converges before 100 generations) with the solvers' stall "
-            f"stop; trials per cell {_span([e.get('trials', 0) for e in entries], '{:d}')} (seeds 1000 + trial); "
+            f"stop{_default_exact_rounds(entries)}; trials per cell {_span([e.get('trials', 0) for e in entries], '{:d}')} (seeds 1000 + trial); "
             f"full-IK caps {'; '.join(caps)}; load average at the trials {_span(loads)} on 2 cores.")
 
 

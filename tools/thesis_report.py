@@ -205,10 +205,14 @@ def _cell_mean(runs: list[dict], sampler: str, solver: str) -> tuple[float, floa
     return mean([g[0] for g in got]), 100 * mean([g[1] for g in got]), len(got)
 
 
+BOUND_ONLY = ("ilp-offline",)  # bench_viewplan's offline proofs: bound evidence, never a vcpp cover
+
+
 def _best(runs: list[dict], delta_pct: float, sampler: str | None = None) -> tuple[float, str]:
     """vcpp's best method on the cell: least mean n among (sampler, solver) pairs reaching delta_pct;
     the label says over how many of the cell's seeds, when fewer than all (a partial record)."""
-    pairs = sorted({(r["sampler"], s) for r in runs for s in r["solvers"] if sampler in (None, r["sampler"])})
+    pairs = sorted({(r["sampler"], s) for r in runs for s in r["solvers"]
+                    if sampler in (None, r["sampler"]) and s not in BOUND_ONLY})
     seeds = len({r["seed"] for r in runs})
     scored = []
     for smp, sol in pairs:
@@ -237,9 +241,12 @@ def record_status(runs: list[dict], cells, seeds_asked: int = 10, expected=("lp-
     full = len(set(cells)) * len({r["sampler"] for r in runs}) * seeds_asked  # the table's cells, run or not
     parts = [f"{s} {have[s]}" for s in solvers] + [f"{s} none yet" for s in expected if s not in have]
     again = [(r["solvers"][k]["n"], v["n"]) for r in runs for k, v in r.get("repeated", {}).items()]
-    repeat = (f" A solver run again in a later pass on the same instance (an instance check) gives the same "
-              f"cover size in {sum(a == b for a, b in again)} of {len(again)} runs (the first pass's is used)."
-              if again else "")
+    differ = len(again) - sum(a == b for a, b in again)
+    repeat = (f" A solver run again in a later pass (greedy, as an instance check) gives the same cover size in "
+              f"{len(again) - differ} of {len(again)} runs (the first pass's result is used)"
+              + (f"; in the {differ} other run{'s' if differ > 1 else ''} the passes' instances differ (seeds "
+                 "re-sampled after the 18:32 restart), so that run's solvers of the two passes are on different "
+                 "candidates." if differ else ".") if again else "")
     return (f"Record: {len(runs)} runs of {len(groups)} (cell, sampler) pairs, {span(per_group)} seeds each "
             f"({seeds_asked} asked: {'complete' if len(runs) == full else f'partial, {len(runs)} of {full} runs'}); "
             f"runs per solver: {', '.join(parts)}. Means are over the runs a solver has; the seed counts beside "

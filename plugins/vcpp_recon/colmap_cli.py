@@ -73,7 +73,7 @@ def _map(program: str, database: Path, image_dir: Path, out_dir: Path, settings:
     out_dir.mkdir(parents=True, exist_ok=True)
     _run(program, "mapper", database_path=database, image_path=image_dir, output_path=out_dir,
          random_seed=seed, **{
-             "Mapper.num_threads": settings.threads, "Mapper.ba_refine_focal_length": 0,
+             "Mapper.num_threads": settings.map_threads, "Mapper.ba_refine_focal_length": 0,
              "Mapper.ba_refine_principal_point": 0, "Mapper.ba_refine_extra_params": 0,
              "Mapper.min_model_size": m.min_model_size, "Mapper.min_num_matches": m.min_num_matches,
              "Mapper.init_min_num_inliers": m.init_min_inliers,

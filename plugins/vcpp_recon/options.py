@@ -47,7 +47,7 @@ class ScoreOptions(Options):
 class ReconOptions(ScoreOptions):
     """Rendering keys (image_scale, max_image_side_px, max_images, texture_finest_px), SfM keys
     (max_features, sift_upsample_below_px, matching, exhaustive_max_images, neighbours,
-    position_priors, threads), the mapper's thresholds (COLMAP's defaults, sfm.MapperSettings),
+    position_priors, threads, map_threads), the mapper's thresholds (COLMAP's defaults, sfm.MapperSettings),
     ``repeats``: SfM runs with seeds seed, seed + 1, ... (the verdict says in how many the plan
     passed; it passes only if it passes in all); each reruns the mapper, and with ``rematch``
     the matching (its geometric verification) too; ``engine``: "pycolmap" or "colmap-cli" (the
@@ -75,7 +75,9 @@ class ReconOptions(ScoreOptions):
     position_priors: bool = False
     """the mapper also uses the planned positions (and spatial matching), so the model comes out metric"""
     threads: Annotated[int, Gt(0)] = 2
-    """CPU threads for feature extraction and matching"""
+    """CPU threads for feature extraction and matching (1 with map_threads = 1: a seed's model is bit-reproducible; 2: faster, runs of a seed can differ slightly)"""
+    map_threads: Annotated[int, Gt(0)] = SfmSettings.map_threads
+    """CPU threads of the incremental mapper (1: its result is reproducible; more: faster on large plans, not reproducible; a bit-identical model also needs threads = 1)"""
     init_min_inliers: Annotated[int, Gt(0)] = MapperSettings.init_min_inliers
     """inlier matches needed to start a model (COLMAP's init_min_num_inliers)"""
     init_min_tri_angle_deg: Annotated[float, Gt(0)] = MapperSettings.init_min_tri_angle_deg
@@ -108,7 +110,8 @@ class ReconOptions(ScoreOptions):
                            matching=self.matching,
                            exhaustive_max_images=self.exhaustive_max_images,
                            neighbours=self.neighbours, position_priors=self.position_priors,
-                           threads=self.threads, rematch=self.rematch, mapper=MapperSettings(
+                           threads=self.threads, map_threads=self.map_threads,
+                           rematch=self.rematch, mapper=MapperSettings(
                                init_min_inliers=self.init_min_inliers,
                                init_min_tri_angle_deg=self.init_min_tri_angle_deg,
                                register_min_inliers=self.register_min_inliers,

@@ -59,6 +59,18 @@ class SfmSettings:
     mapper: MapperSettings = MapperSettings()
     rematch: bool = False
     threads: int = 2
+    map_threads: int = 1
+    """The incremental mapper's threads. One, because only then is a seed's model reproducible
+    (COLMAP's maintainers say the same: with more threads its optimisations sum in a varying
+    order, colmap/colmap#3402). Measured on mission 50 (tools/recon_determinism.py,
+    tools/results/recon/determinism_mission50.jsonl): SIFT and matching gave the same verified
+    pairs on 1 and 2 threads, run after run; two 2-thread mapper runs of one seed moved the
+    cameras by 2e-8 in one seed and, in another, registered four weakly linked views 25-95 deg
+    off in one run and correctly in the other (the check said FAILED, then PASSED); with
+    extraction, matching and mapper on one thread both runs of every seed gave the identical
+    model, at the same CPU time. ``threads`` (SIFT and matching) stays 2 for speed, but then two
+    runs of a seed can still differ (by ~2e-3 model units on the 36-view test plan): a
+    bit-reproducible model needs threads = 1 too (test_one_seed_gives_the_same_model_twice)."""
     seed: int = 0
 
 
@@ -203,7 +215,8 @@ def _verified_pairs(database: Path) -> int:
 def _map(database: Path, image_dir: Path, out_dir: Path, names: list[str],
          settings: SfmSettings, on_image=None) -> list[pycolmap.Reconstruction]:
     options = pycolmap.IncrementalPipelineOptions()
-    options.num_threads = settings.threads
+    options.num_threads = settings.map_threads
+    options.mapper.num_threads = settings.map_threads
     options.random_seed = settings.seed
     options.mapper.random_seed = settings.seed
     options.triangulation.random_seed = settings.seed

@@ -148,3 +148,28 @@ def test_the_colmap_program_gives_a_second_opinion_scored_the_same_way(tmp_path,
     assert m["alignment"]["inliers"] >= 25 and tau2(report)["recall"] > 0.4
     assert report.passed == full.passed  # the reference implementation agrees with pycolmap
     assert (tmp_path / "out" / "recon_model" / "images.bin").is_file()
+
+
+def test_one_seed_gives_the_same_model_twice(full, tmp_path):
+    """SfM is reproducible for a seed with every step on one thread (threads = 1 and the mapper's
+    map_threads = 1, its default): with the mapper on two, one of mission 50's seeds registered
+    four views 25-95 deg off in one run and correctly in the next (BENCHMARKS.md); with SIFT and
+    matching on two (threads = 2, the default, for speed), two runs of seed 7 here differed by up
+    to ~2e-3 model units."""
+    import dataclasses
+
+    from vcpp_recon import sfm
+    from vcpp_recon.plan_input import load_plan
+    from vcpp_recon.predict import scaled_camera
+
+    folder = Path(full.files[0]).parent
+    names = sorted(p.name for p in (folder / "recon_images").glob("vp*.png"))
+    plan = load_plan(folder.parent / "plan")
+    camera = scaled_camera(plan.camera, OPTIONS.render_settings())
+    settings = dataclasses.replace(OPTIONS, threads=1).sfm_settings(max(camera.width_px, camera.height_px))
+    assert settings.map_threads == 1 and settings.threads == 1 and len(names) == 36
+    runs = [sfm.run_sfm(folder / "recon_images", names, camera, plan.viewpoints.positions_m,
+                        tmp_path / f"run{k}", settings, seeds=(7,))[0] for k in range(2)]
+    a, b = (r.models[0] for r in runs)
+    assert len(a.names) >= 30 and a.names == b.names
+    assert np.array_equal(a.centres_m, b.centres_m) and np.array_equal(a.points_m, b.points_m)

@@ -160,6 +160,36 @@ def remap_line(r: dict) -> str:
             + (f" relative rotation error > 3 deg: {bad}" if bad else ""))
 
 
+def bottleneck(pair_inliers: dict[str, int], views: int) -> tuple[int, list[str]]:
+    """The largest k for which the pairs with >= k verified inliers still join all the images
+    (the weakest link of the maximum spanning tree), and the smaller side that link holds on."""
+    edges = sorted(((v, *k.split("|")) for k, v in pair_inliers.items()), reverse=True)
+    parent: dict[str, str] = {}
+
+    def root(x: str) -> str:
+        while parent.setdefault(x, x) != x:
+            x = parent[x]
+        return x
+    groups = views
+    for v, a, b in edges:
+        ra, rb = root(a), root(b)
+        if ra != rb:
+            members = [n for n in list(parent) if root(n) in (ra, rb)]
+            sides = ([n for n in members if root(n) == ra], [n for n in members if root(n) == rb])
+            parent[ra] = rb
+            groups -= 1
+            if groups == 1:
+                return v, sorted(min(sides, key=len))
+    return 0, []
+
+
+def camera_errors(row: dict) -> str:
+    errors = [v["position_error_m"] for v in row.get("views", ()) if v["position_error_m"] is not None]
+    if not errors:
+        return ""
+    return f" camera error median {np.median(errors):.3f} m, largest {max(errors):.3f} m"
+
+
 def same(a: dict, b: dict) -> dict:
     """How two runs of one seed differ."""
     moved = None
@@ -250,6 +280,7 @@ def main() -> int:
         shutil.rmtree(work, ignore_errors=True)  # a batch cut short leaves its folder behind
         rows = one_run(plan, images, names, camera, settings, seeds, work, options)
     batch = {**key, "seeds": list(seeds), "views": len(names), "side_px": side,
+             "mapper": dataclasses.asdict(settings.mapper),
              "load_average": [load0, os.getloadavg()[0]], "pycolmap": pycolmap.__version__, "rows": rows}
     if args.jsonl:
         args.jsonl.parent.mkdir(parents=True, exist_ok=True)
@@ -273,12 +304,16 @@ def summary(batches: list[dict]) -> str:
         for threads in sorted({b["threads"] for b in group}):
             runs = sorted((b for b in group if b["threads"] == threads), key=lambda b: b["run"])
             passed = [sum(not r["failures"] for r in b["rows"]) for b in runs]
+            k, side = bottleneck(runs[0]["rows"][0]["pair_inliers"], b0["views"])
+            out.append(f" weakest link (seed {runs[0]['rows'][0]['seed']}): the pairs with >= {k} verified "
+                       f"inliers join all views; {', '.join(n.split('.')[0] for n in side)} hang on that link")
             out.append(f" threads {threads}: passed {passed} of {len(runs[0]['rows'])} seeds in runs "
                        f"{[b['run'] for b in runs]}; CPU per run {[round(b['rows'][0]['batch_cpu_s']) for b in runs]} s, "
                        f"load {[round(b['load_average'][0], 1) for b in runs]}")
             for rows in zip(*(b["rows"] for b in runs)):
                 cells = "; ".join(f"reg {r['registered']} placed {r['placed']} models {r['models']} "
-                                  f"recall {r['recall']:.3f}" + (f" misplaced {r['misplaced']}" if r['misplaced'] else "")
+                                  f"recall {r['recall']:.3f}" + camera_errors(r)
+                                  + (f" misplaced {r['misplaced']}" if r['misplaced'] else "")
                                   + (f" missing {r['missing']}" if r['missing'] else "") for r in rows)
                 diffs = [same(rows[0], r) for r in rows[1:]]
                 tag = ", ".join("identical" if d["identical"] else

@@ -22,11 +22,6 @@ MISSIONS = Path(__file__).resolve().parents[3] / "missions"
 VERDICTS = {"50_box_reconstruction_check.toml": "PASSED in 5/5",
             "51_box_minimal_plan_check.toml": "FAILED (passed in 0/5)",
             "52_box_connected_plan_check.toml": "PASSED in 5/5"}
-AT_THE_MARGIN = {"50_box_reconstruction_check.toml": 4}
-"""Missions whose verdict is not seed-stable yet (issue #18 open): the fewest SfM seeds of five
-that pass, as measured (mission 50: 5/5 in one run, 4/5 in the final suite of 2026-12-16, where one
-seed placed 16 of its 20 registered views). Their comment states both."""
-PASSES = re.compile(r"recon: (?:PASSED in (\d)/5|FAILED \(passed in (\d)/5\))")
 GLOG_LINE = re.compile(r"^[IWEF]\d{8} |Failed to create any sparse model|sparse model", re.M)
 
 
@@ -35,7 +30,7 @@ def plugins():
     return load_plugins()
 
 
-@pytest.mark.parametrize("mission, views", [("50_box_reconstruction_check.toml", 20),
+@pytest.mark.parametrize("mission, views", [("50_box_reconstruction_check.toml", 29),
                                             ("51_box_minimal_plan_check.toml", 10),
                                             ("52_box_connected_plan_check.toml", 24)])
 def test_mission_plans_and_exports_the_planned_cameras_for_colmap(plugins, tmp_path, mission, views, recheck_coverage):
@@ -55,8 +50,8 @@ def test_mission_plans_and_exports_the_planned_cameras_for_colmap(plugins, tmp_p
     o = checker.options
     assert o.max_image_side_px == (800 if mission.startswith("51") else 1024)
     assert o.min_recall == 0.5 and o.repeats == 5 and o.rematch
-    if mission.startswith("52"):  # COLMAP's own mapper thresholds
-        assert (o.init_min_inliers, o.register_min_inliers) == (100, 30)
+    assert (o.init_min_inliers, o.register_min_inliers) == (100, 30)  # COLMAP's own mapper thresholds
+    assert o.map_threads == 1  # a seed's model is reproducible
     if mission.startswith(("50", "52")):  # the connected cover of thesis ch. 5
         assert m.stages["solver"].name == "connected-greedy" and plan.selection.info["components"] == 1
 
@@ -74,19 +69,12 @@ def test_the_recon_verdict_is_the_one_the_mission_states_in_all_five_seeds(missi
     verdict = VERDICTS[mission]
     assert verdict in (MISSIONS / mission).read_text()  # the comment says what the check says
     planned = report["metrics"]["planned"]
-    if mission in AT_THE_MARGIN:  # every view registered in one model, placement at the margin
-        found = PASSES.search(done.stdout)
-        assert found, done.stdout
-        assert int(found.group(1) or found.group(2)) >= AT_THE_MARGIN[mission], done.stdout
-        assert all(r["registered"] == planned and r["models"] == 1 for r in runs)
-        assert sum(r["placed"] == planned for r in runs) >= AT_THE_MARGIN[mission]
-    else:
-        assert f"recon: {verdict}" in done.stdout, done.stdout
-        assert done.returncode == (0 if verdict.startswith("PASSED") else 1)
-        assert report["passed"] == verdict.startswith("PASSED")
+    assert f"recon: {verdict}" in done.stdout, done.stdout
+    assert done.returncode == (0 if verdict.startswith("PASSED") else 1)
+    assert report["passed"] == verdict.startswith("PASSED")
     if mission.startswith("51"):  # nothing reconstructs
         assert all(r["registered"] == 0 for r in runs)
-    elif mission not in AT_THE_MARGIN:  # every planned view registered and placed, in one model, in every seed
+    else:  # every planned view registered and placed, in one model, in every seed
         assert all(r["registered"] == r["placed"] == planned and r["models"] == 1 for r in runs)
         assert all(r["recall"] > 0.7 for r in runs)
     assert not GLOG_LINE.search(done.stdout + done.stderr), done.stdout + done.stderr  # COLMAP's log

@@ -17,8 +17,9 @@ from vcpp_recon.checkers import ColmapChecker, ReconChecker
 from vcpp_recon.options import ReconOptions
 
 pytestmark = pytest.mark.slow
-# 400 x 300 renders hold a quarter of the features of the 800 x 600 ones the missions check
-# with: COLMAP's mapper thresholds (100 / 30 inliers) halved to match; two seeds, the spread
+# 400 x 300 renders (a sixth of the pixels of the missions' 1024 x 768, fewer SIFT features):
+# COLMAP's mapper thresholds (100 / 30 inliers, which the missions use) halved for them, an
+# allowance these tests make, not a measured optimum; two seeds, the spread
 OPTIONS = ReconOptions(init_min_inliers=50, register_min_inliers=15, repeats=2)
 WALLS = ("north", "east", "south", "west")
 

@@ -46,8 +46,12 @@ def test_time_limit_is_enforced_and_incumbent_is_feasible(kit):
     sel = IlpSolver(IlpSolver.Options(time_limit_s=1.0)).solve(kit.problem(vis, req), kit.ctx())
     assert sel.status in ("timeout", "optimal")
     if sel.status == "timeout":
-        # HiGHS stopped by its limit, or (heavy load) the heuristic used all the time first
-        assert sel.info["model_status"] in ("Time limit reached", "Interrupted by user", "not run")
+        # the clock ended it: inside HiGHS on a patch subset (its limit), between subsets (the last
+        # subset solved to its optimum, the bound still below the cover), or (heavy load) in the
+        # heuristic before any MIP ran; never a proof, never HiGHS giving up
+        assert sel.info.get("ended", "time") == "time"
+        assert sel.info["model_status"] in ("Time limit reached", "Interrupted by user", "Optimal", "not run")
+        assert sel.lower_bound < len(sel.chosen)
     assert Coverage.of(vis, sel.chosen, req).met
     assert sel.lower_bound <= len(sel.chosen)
     assert sel.info["warm_start_n"] >= len(sel.chosen)
